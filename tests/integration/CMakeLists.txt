@@ -1,0 +1,7 @@
+# CLI tests: the built executables run as a user would run them, checked by
+# /usr/bin/python3 scripts (Debian's Python, the one that sees python3-numpy etc.).
+set(RG_PY /usr/bin/python3)
+add_test(NAME cli.kinematics
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_kinematics.py $<TARGET_FILE:ringguard>)
+add_test(NAME cli.ringguardd_check_host COMMAND $<TARGET_FILE:ringguardd> --check-host)
+set_tests_properties(cli.kinematics cli.ringguardd_check_host PROPERTIES LABELS integration)

@@ -1,0 +1,13 @@
+ringguard_test(NAME test_helpers LABELS unit
+  SOURCES test_no_alloc.cpp test_tolerance.cpp test_rng.cpp)
+ringguard_test(NAME test_boundaries LABELS unit
+  SOURCES test_include_boundary.cpp test_build_flags.cpp)
+ringguard_test(NAME test_models LABELS unit
+  SOURCES test_kinematics.cpp
+  LIBS ringguard::models)
+ringguard_test(NAME test_bus LABELS unit
+  SOURCES test_e2e.cpp
+  LIBS ringguard::bus)
+ringguard_test(NAME test_rt LABELS unit
+  SOURCES test_host_capabilities.cpp
+  LIBS ringguard::rt)

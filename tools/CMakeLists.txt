@@ -1,0 +1,22 @@
+find_package(CLI11 REQUIRED)
+
+configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ringguard/version.hpp @ONLY)
+
+# The engineer's CLI: subcommands over models/ and offline/.
+add_executable(ringguard
+  ringguard/main.cpp
+  ringguard/cmd_kinematics.cpp
+)
+target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
+                                             ${CMAKE_CURRENT_SOURCE_DIR}/ringguard)
+target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::models CLI11::CLI11)
+ringguard_warnings(ringguard)
+
+# The daemon: rt + bus + models only, never offline (ARCHITECTURE.md).
+add_executable(ringguardd
+  ringguardd/main.cpp
+)
+target_include_directories(ringguardd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(ringguardd PRIVATE ringguard::rt ringguard::bus ringguard::models
+                                         CLI11::CLI11)
+ringguard_warnings(ringguardd)

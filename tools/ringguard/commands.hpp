@@ -1,0 +1,12 @@
+// Subcommands of the `ringguard` CLI. Each add_* registers its options on `app` and the
+// action that runs when the subcommand is chosen; the action returns the process exit code
+// through `exit_code`.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace ringguard::cli {
+
+void add_kinematics(CLI::App& app, int& exit_code);
+
+}  // namespace ringguard::cli

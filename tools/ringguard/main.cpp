@@ -1,0 +1,21 @@
+// ringguard — the tribology engineer's command-line tool.
+#include <cstdio>
+
+#include "commands.hpp"
+#include "ringguard/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ringguard — piston-ring / bore tribology tools for the sapphire-bore optical "
+      "engine guard.\nRun `ringguard <command> --help` for a command's options."};
+  app.set_version_flag("--version", std::string("ringguard ") + ringguard::kVersion);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  ringguard::cli::add_kinematics(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return exit_code;
+}
