@@ -16,6 +16,11 @@ endif()
 
 add_library(ringguard_models STATIC
   src/kinematics.cpp
+  src/greenwood_tripp.cpp
+  src/lubricant.cpp
+  src/wear.cpp
+  src/ring_face.cpp
+  src/ring_section.cpp
 )
 add_library(ringguard::models ALIAS ringguard_models)
 target_include_directories(ringguard_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

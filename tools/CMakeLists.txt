@@ -1,4 +1,5 @@
 find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
 
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ringguard/version.hpp @ONLY)
 
@@ -6,10 +7,14 @@ configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ringguard/ve
 add_executable(ringguard
   ringguard/main.cpp
   ringguard/cmd_kinematics.cpp
+  ringguard/cmd_contact.cpp
+  ringguard/cmd_section.cpp
+  ringguard/options.cpp
 )
 target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_SOURCE_DIR}/ringguard)
-target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::models CLI11::CLI11)
+target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::models CLI11::CLI11
+                                        tomlplusplus::tomlplusplus)
 ringguard_warnings(ringguard)
 
 # The daemon: rt + bus + models only, never offline (ARCHITECTURE.md).

@@ -4,4 +4,8 @@ set(RG_PY /usr/bin/python3)
 add_test(NAME cli.kinematics
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_kinematics.py $<TARGET_FILE:ringguard>)
 add_test(NAME cli.ringguardd_check_host COMMAND $<TARGET_FILE:ringguardd> --check-host)
-set_tests_properties(cli.kinematics cli.ringguardd_check_host PROPERTIES LABELS integration)
+add_test(NAME cli.contact
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_contact.py $<TARGET_FILE:ringguard>)
+add_test(NAME cli.section
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_section.py $<TARGET_FILE:ringguard>)
+set_tests_properties(cli.section cli.contact cli.kinematics cli.ringguardd_check_host PROPERTIES LABELS integration)

@@ -11,3 +11,12 @@ ringguard_test(NAME test_bus LABELS unit
 ringguard_test(NAME test_rt LABELS unit
   SOURCES test_host_capabilities.cpp
   LIBS ringguard::rt)
+ringguard_test(NAME test_greenwood_tripp LABELS unit
+  SOURCES test_greenwood_tripp.cpp
+  LIBS ringguard::models)
+ringguard_test(NAME test_lubricant LABELS unit
+  SOURCES test_lubricant.cpp test_wear.cpp
+  LIBS ringguard::models)
+ringguard_test(NAME test_ring_section LABELS unit
+  SOURCES test_ring_section.cpp test_ring_face.cpp
+  LIBS ringguard::models)

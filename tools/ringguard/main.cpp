@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   ringguard::cli::add_kinematics(app, exit_code);
+  ringguard::cli::add_contact(app, exit_code);
+  ringguard::cli::add_section(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,915 @@
+#include "ringguard/models/ring_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ringguard::models {
+
+const char* to_string(Regime r) noexcept {
+  switch (r) {
+    case Regime::kFullyFloodedHydrodynamic:
+      return "fully_flooded_hydrodynamic";
+    case Regime::kPartiallyFloodedHydrodynamic:
+      return "partially_flooded_hydrodynamic";
+    case Regime::kFullyFloodedMixed:
+      return "fully_flooded_mixed";
+    case Regime::kPartiallyFloodedMixed:
+      return "partially_flooded_mixed";
+    case Regime::kFullBoundary:
+      return "full_boundary";
+  }
+  return "unknown";
+}
+
+const char* to_string(SectionStatus s) noexcept {
+  switch (s) {
+    case SectionStatus::kConverged:
+      return "converged";
+    case SectionStatus::kMaxIterations:
+      return "max_iterations";
+    case SectionStatus::kOutOfTableRange:
+      return "out_of_table_range";
+    case SectionStatus::kInvalidInput:
+      return "invalid_input";
+    case SectionStatus::kNoEquilibrium:
+      return "no_equilibrium";
+    case SectionStatus::kDetachmentLimit:
+      return "detachment_limit";
+  }
+  return "unknown";
+}
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Flow coefficients of eq. (5) at local film h: conductance k = φx h³/μ (eq. 6) and the
+// Couette film h_e = h − σ φs = h − σ²/h (eq. 7), with their derivatives in h.
+struct Flow {
+  double k, dk, he, dhe;
+};
+inline Flow flow(double h, double sigma, double inv_mu) noexcept {
+  const double h2 = h * h;
+  if (sigma <= 0.0) return {h2 * h * inv_mu, 3.0 * h2 * inv_mu, h, 1.0};
+  const double inv_h = 1.0 / h;
+  const double s2 = sigma * sigma;
+  const double r2 = s2 * inv_h * inv_h;
+  const double he = h - s2 * inv_h;
+  const double dhe = 1.0 + r2;
+  if (h <= sigma) return {0.0, 0.0, he, dhe};
+  const double a = 1.0 - r2;
+  const double phi = a * a;
+  const double dphi = 4.0 * a * r2 * inv_h;
+  return {phi * h2 * h * inv_mu, (dphi * h + 3.0 * phi) * h2 * inv_mu, he, dhe};
+}
+
+bool finite_nonneg(double v) noexcept { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+namespace {
+// Resets the scalar outputs; the arrays are written up to `n` by finish().
+void reset(SectionResult& out) noexcept {
+  out.status = SectionStatus::kInvalidInput;
+  out.regime = Regime::kFullyFloodedHydrodynamic;
+  out.iterations = 0;
+  out.starved = false;
+  out.h_b_m = std::numeric_limits<double>::quiet_NaN();
+  out.n = 0;
+}
+}  // namespace
+
+bool RingSectionSolver::prepare(const SectionInputs& in) noexcept {
+  in_ = &in;
+  active_valid_ = false;
+  last_valid_ = false;
+  want_x1_ = true;
+  const bool ok =
+      in.profile.valid() && std::isfinite(in.ring_velocity_m_per_s) &&
+      std::isfinite(in.viscosity_Pa_s) && in.viscosity_Pa_s > 0.0 &&
+      finite_nonneg(in.contact.sigma_m) && (in.contact.sigma_m == 0.0 || is_valid(in.contact)) &&
+      finite_nonneg(in.boundary_friction_coefficient) && in.boundary_friction_coefficient <= 1.0 &&
+      finite_nonneg(in.pressure_top_Pa) && finite_nonneg(in.pressure_bottom_Pa) &&
+      !std::isnan(in.supplied_film_m) && in.nodes >= 5 && in.nodes <= kMaxSectionNodes &&
+      std::isfinite(in.tolerance) && in.tolerance > 0.0 && in.tolerance < 0.1 &&
+      in.max_iterations >= 1 && std::isfinite(in.regime_share) && in.regime_share >= 0.0 &&
+      in.regime_share < 0.5 &&
+      (in.squeeze == SqueezeMode::kExplicit
+           ? std::isfinite(in.squeeze_rate_m_per_s)
+           : (std::isfinite(in.previous_h_min_m) && in.previous_h_min_m > 0.0 &&
+              std::isfinite(in.time_step_s) && in.time_step_s > 0.0));
+  if (!ok) return false;
+  b_ = in.profile.width_m();
+  // Ring moving down (v > 0): the bore moves up relative to the ring, oil enters at the
+  // bottom edge, which leads. Upstroke or at rest: the top edge leads.
+  downstroke_ = in.ring_velocity_m_per_s > 0.0;
+  u_ = std::abs(in.ring_velocity_m_per_s);
+  p_lead_ = downstroke_ ? in.pressure_bottom_Pa : in.pressure_top_Pa;
+  p_trail_ = downstroke_ ? in.pressure_top_Pa : in.pressure_bottom_Pa;
+  mu_ = in.viscosity_Pa_s;
+  inv_mu_ = 1.0 / mu_;
+  sigma_ = in.contact.sigma_m;
+  n_ = in.nodes;
+  {
+    const double x_min = in.profile.min_position_m();
+    s_min_ = downstroke_ ? b_ - x_min : x_min;
+    // The barrel drop as a quadratic in the leading-edge coordinate s (x = s or b − s).
+    double a2 = 0.0, a1 = 0.0, a0 = 0.0;
+    in.profile.barrel_coefficients(a2, a1, a0);
+    if (downstroke_) {
+      q2_ = a2;
+      q1_ = -(2.0 * a2 * b_ + a1);
+      q0_ = (a2 * b_ + a1) * b_ + a0;
+    } else {
+      q2_ = a2;
+      q1_ = a1;
+      q0_ = a0;
+    }
+    // Asperity quadrature nodes in face coordinate (see asperity()).
+    const double delta = in.profile.crown_height_m();
+    const double ell = (delta > 0.0 && sigma_ > 0.0) ? b_ * std::sqrt(sigma_ / delta) : kInf;
+    const bool simpson = (n_ % 2) == 1;
+    const double inv = 1.0 / (n_ - 1);
+    const double ea = ell < 4.0 * b_ ? std::asinh((0.0 - x_min) / ell) : 0.0;
+    const double eb = ell < 4.0 * b_ ? std::asinh((b_ - x_min) / ell) : 1.0;
+    for (int j = 0; j < n_; ++j) {
+      double w = (simpson ? ((j == 0 || j == n_ - 1) ? 1.0 : ((j % 2) == 1 ? 4.0 : 2.0)) / 3.0
+                          : ((j == 0 || j == n_ - 1) ? 0.5 : 1.0)) *
+                 inv;
+      double x = 0.0;
+      if (ell < 4.0 * b_) {
+        const double eta = ea + (eb - ea) * j * inv;
+        x = x_min + ell * std::sinh(eta);
+        w *= (eb - ea) * ell * std::cosh(eta);
+      } else {
+        x = b_ * j * inv;
+        w *= b_;
+      }
+      asp_g_[j] = in.profile.drop_m(std::clamp(x, 0.0, b_));
+      asp_w_[j] = w;
+    }
+    asp_coef_ = sigma_ > 0.0 ? asperity_pressure_coefficient_Pa(in.contact) : 0.0;
+  }
+  const bool starving = in.supplied_film_m > 0.0 && std::isfinite(in.supplied_film_m) && u_ > 0.0;
+  supply_flux_ = starving ? u_ * in.supplied_film_m : kInf;
+  return true;
+}
+
+// Nodes over the attached film [x1, b] (the moving grid of §3.5.1), clustered around the
+// minimum clearance so that a narrow contact (large crown δ/h) is resolved:
+//   s_i = s_min + ℓ sinh(η_a + (η_b − η_a) i/(N − 1)),  η_e = asinh((e − s_min)/ℓ),
+// with ℓ = (b/2)·sqrt(h/δ), the distance over which a barrel face doubles the film. Node
+// spacing grows like sqrt(ℓ² + (s − s_min)²); for δ → 0 the grid becomes uniform. The node
+// positions depend on h and x1; their derivatives feed the tangent solves.
+void RingSectionSolver::build_grid(double h, double x1) noexcept {
+  const double inv = 1.0 / (n_ - 1);
+  const double delta = in_->profile.crown_height_m();
+  const double ell = delta > 0.0 ? 0.5 * b_ * std::sqrt(h / delta) : kInf;
+  if (!(ell < 4.0 * b_)) {
+    const double len = b_ - x1;
+    for (int i = 0; i < n_; ++i) {
+      const double xi = i * inv;
+      s_[i] = x1 + len * xi;
+      ds_dx1_[i] = 1.0 - xi;
+      ds_dh_[i] = 0.0;
+    }
+  } else {
+    const double ta = (x1 - s_min_) / ell;
+    const double tb = (b_ - s_min_) / ell;
+    const double eta_a = std::asinh(ta);
+    const double eta_b = std::asinh(tb);
+    const double ra = std::sqrt(1.0 + ta * ta);
+    const double rb = std::sqrt(1.0 + tb * tb);
+    const double deta_a_dx1 = 1.0 / (ell * ra);
+    const double deta_a_dell = -ta / (ell * ra);
+    const double deta_b_dell = -tb / (ell * rb);
+    const double dell_dh = 0.5 * ell / h;
+    // e^{η_i} by recurrence: two exponentials per grid instead of two per node.
+    double ep = std::exp(eta_a);
+    double em = 1.0 / ep;
+    const double step_p = std::exp((eta_b - eta_a) * inv);
+    const double step_m = 1.0 / step_p;
+    for (int i = 0; i < n_; ++i, ep *= step_p, em *= step_m) {
+      const double xi = i * inv;
+      const double sh = 0.5 * (ep - em);
+      const double ch = 0.5 * (ep + em);
+      s_[i] = s_min_ + ell * sh;
+      ds_dx1_[i] = ell * ch * (1.0 - xi) * deta_a_dx1;
+      ds_dh_[i] = (sh + ell * ch * ((1.0 - xi) * deta_a_dell + xi * deta_b_dell)) * dell_dh;
+    }
+    s_[0] = x1;
+    ds_dh_[0] = 0.0;
+    ds_dx1_[0] = 1.0;
+  }
+  s_[n_ - 1] = b_;
+  ds_dx1_[n_ - 1] = 0.0;
+  ds_dh_[n_ - 1] = 0.0;
+  const FaceProfile& prof = in_->profile;
+  const bool barrel = prof.kind() == ProfileKind::kBarrel;
+  for (int j = 0; j + 1 < n_; ++j) {
+    const double sm = 0.5 * (s_[j] + s_[j + 1]);
+    if (barrel) {  // g(s) = q2 s² + q1 s + q0 in the leading-edge coordinate
+      const double g = (q2_ * sm + q1_) * sm + q0_;
+      g_mid_[j] = g > 0.0 ? g : 0.0;
+      gs_mid_[j] = 2.0 * q2_ * sm + q1_;
+    } else {
+      const double x = downstroke_ ? b_ - sm : sm;
+      g_mid_[j] = prof.drop_m(x);
+      gs_mid_[j] = downstroke_ ? -prof.slope(x) : prof.slope(x);
+    }
+    const Flow f = flow(h + g_mid_[j], sigma_, inv_mu_);
+    kmid_[j] = f.k;
+    dkmid_[j] = f.dk;
+    hemid_[j] = f.he;
+    dhemid_[j] = f.dhe;
+    inv_d_[j] = 1.0 / (s_[j + 1] - s_[j]);
+    cond_[j] = f.k * inv_d_[j];
+  }
+}
+
+// Tridiagonal factorisation (Thomas) of the rows in lo_/di_/up_, kept in cp_/den_ (den_
+// holds the reciprocal pivots).
+namespace {
+struct Tridiagonal {
+  const double* lo;
+  const double* di;
+  const double* up;
+  double* cp;
+  double* inv_den;
+  int n;
+  void factor() const noexcept {
+    inv_den[0] = 1.0 / di[0];
+    cp[0] = up[0] * inv_den[0];
+    for (int i = 1; i < n; ++i) {
+      inv_den[i] = 1.0 / (di[i] - lo[i] * cp[i - 1]);
+      cp[i] = up[i] * inv_den[i];
+    }
+  }
+  void solve(double* x) const noexcept {  // x: right-hand side in, solution out
+    x[0] *= inv_den[0];
+    for (int i = 1; i < n; ++i) x[i] = (x[i] - lo[i] * x[i - 1]) * inv_den[i];
+    for (int i = n - 2; i >= 0; --i) x[i] -= cp[i] * x[i + 1];
+  }
+};
+}  // namespace
+
+void RingSectionSolver::solve_pressure(double /*h*/, bool tangents) noexcept {
+  const int n = n_;
+  const double six_u = 6.0 * u_;
+  const double six_hdot = 6.0 * hdot_;
+  // Rows of the finite-volume form of eq. (5) over control volume i:
+  //   k_{i+½}(p_{i+1} − p_i)/Δ_{i+½} − k_{i−½}(p_i − p_{i−1})/Δ_{i−½}
+  //     = 6U (h_e,i+½ − h_e,i−½) + 12 ḣ (s_{i+½} − s_{i−½}),   s_{i+½} − s_{i−½} = (s_{i+1} −
+  //     s_{i−1})/2.
+  auto rhs_row = [&](int i) noexcept {
+    return six_u * (hemid_[i] - hemid_[i - 1]) + six_hdot * (s_[i + 1] - s_[i - 1]);
+  };
+  auto assemble = [&]() noexcept {
+    lo_[0] = 0.0;
+    di_[0] = 1.0;
+    up_[0] = 0.0;
+    rhs_[0] = p_lead_;
+    lo_[n - 1] = 0.0;
+    di_[n - 1] = 1.0;
+    up_[n - 1] = 0.0;
+    rhs_[n - 1] = p_trail_;
+    for (int i = 1; i + 1 < n; ++i) {
+      if (active_[i] != 0) {
+        lo_[i] = 0.0;
+        di_[i] = 1.0;
+        up_[i] = 0.0;
+        rhs_[i] = 0.0;
+        continue;
+      }
+      lo_[i] = cond_[i - 1];
+      up_[i] = cond_[i];
+      di_[i] = -(cond_[i - 1] + cond_[i]);
+      rhs_[i] = rhs_row(i);
+    }
+  };
+  Tridiagonal tri{lo_.data(), di_.data(), up_.data(), cp_.data(), den_.data(), n};
+  // The Reynolds active set starts from the previous evaluation's (the LCP solution is
+  // unique, so only the number of sweeps depends on it).
+  if (in_->boundary != PressureBoundary::kReynolds || !active_valid_) {
+    std::fill(active_.begin(), active_.begin() + n, std::uint8_t{0});
+  }
+  active_[0] = 0;
+  active_[n - 1] = 0;
+  assemble();
+  tri.factor();
+  std::copy(rhs_.begin(), rhs_.begin() + n, p_.begin());
+  tri.solve(p_.data());
+
+  active_valid_ = true;
+  if (in_->boundary == PressureBoundary::kReynolds) {
+    // Primal–dual active set for the LCP  p ≥ 0, λ = −(L p − r) ≥ 0, p·λ = 0 (eq. 10 as
+    // a complementarity condition). L is an M-matrix, so it terminates in a few sweeps.
+    for (int sweep = 0; sweep < n; ++sweep) {
+      bool changed = false;
+      for (int i = 1; i + 1 < n; ++i) {
+        if (active_[i] == 0) {
+          if (p_[i] < 0.0) {
+            active_[i] = 1;
+            changed = true;
+          }
+        } else {
+          const double res =
+              cond_[i - 1] * (p_[i - 1] - p_[i]) + cond_[i] * (p_[i + 1] - p_[i]) - rhs_row(i);
+          if (res > 0.0) {  // multiplier −res negative: the node wants positive pressure
+            active_[i] = 0;
+            changed = true;
+          }
+        }
+      }
+      if (!changed) break;
+      assemble();
+      tri.factor();
+      std::copy(rhs_.begin(), rhs_.begin() + n, p_.begin());
+      tri.solve(p_.data());
+    }
+  }
+  if (!tangents) return;
+
+  // Sensitivities dp/dθ for θ = h_min and θ = x1 (active set frozen):
+  //   L dp = −(∂L/∂θ p − ∂r/∂θ).
+  // Face j: conductance c_j = k_j/Δ_j with k_j = k(h + g(s_{j+½})); nodes move by ds/dθ.
+  auto tangent = [&](bool wrt_h, double* dp) noexcept {
+    const double dh = wrt_h ? 1.0 : 0.0;
+    const double six_dhdot = wrt_h ? 6.0 * dhdot_dh_ : 0.0;
+    const double* ds = wrt_h ? ds_dh_.data() : ds_dx1_.data();
+    for (int j = 0; j + 1 < n; ++j) {
+      const double dsm = 0.5 * (ds[j] + ds[j + 1]);
+      const double dhm = dh + gs_mid_[j] * dsm;
+      const double dd = ds[j + 1] - ds[j];
+      dcond_[j] = (dkmid_[j] * dhm - cond_[j] * dd) * inv_d_[j];
+      dhe_[j] = dhemid_[j] * dhm;
+    }
+    dp[0] = 0.0;
+    dp[n - 1] = 0.0;
+    for (int i = 1; i + 1 < n; ++i) {
+      if (active_[i] != 0) {
+        dp[i] = 0.0;
+        continue;
+      }
+      const double dr = six_u * (dhe_[i] - dhe_[i - 1]) + six_dhdot * (s_[i + 1] - s_[i - 1]) +
+                        six_hdot * (ds[i + 1] - ds[i - 1]);
+      dp[i] = -(dcond_[i - 1] * (p_[i - 1] - p_[i]) + dcond_[i] * (p_[i + 1] - p_[i]) - dr);
+    }
+    tri.solve(dp);
+  };
+  tangent(true, dp_h_.data());
+  if (want_x1_) {
+    tangent(false, dp_x1_.data());
+  } else {
+    std::fill(dp_x1_.begin(), dp_x1_.begin() + n, 0.0);
+  }
+}
+
+double RingSectionSolver::asperity(double h, double& d_dh) const noexcept {
+  d_dh = 0.0;
+  if (sigma_ <= 0.0) return 0.0;
+  // Eq. (14): ∫ p_a(h(x)) dx over the whole face (contact ignores film attachment, §3.5.3).
+  // The nodes are fixed for the call (set in prepare): clustered like the film grid with
+  // ℓ_a = b·sqrt(σ/δ), since contact happens where g(x) is within a few σ of the minimum
+  // whatever h is; composite Simpson (trapezoid when N is even) in the stretched coordinate.
+  // Nodes beyond λ = kAsperityCutoff contribute F_{5/2} < 1e-17 and are skipped.
+  constexpr double kAsperityCutoff = 8.0;
+  const int n = n_;
+  const double inv_sigma = 1.0 / sigma_;
+  double f = 0.0, df = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double lambda = (h + asp_g_[j]) * inv_sigma;
+    if (lambda > kAsperityCutoff) continue;
+    const GtValue v = gt_f52(lambda);
+    f += asp_w_[j] * v.value;
+    df += asp_w_[j] * v.d_dlambda;
+  }
+  d_dh = asp_coef_ * df * inv_sigma;
+  return asp_coef_ * f;
+}
+
+// The film at (h, x1): hydrodynamic load, inlet flux, asperity load, all with derivatives.
+double RingSectionSolver::eval(double h, double x1, FilmEvaluation& e) noexcept {
+  const double total = eval_film(h, x1, e);
+  last_h_ = h;
+  last_x1_ = x1;
+  last_e_ = e;
+  last_valid_ = true;
+  return total;
+}
+
+double RingSectionSolver::eval_film(double h, double x1, FilmEvaluation& e) noexcept {
+  e = FilmEvaluation{};
+  e.load_asperity_N_per_m = asperity(h, e.d_asperity_d_h);
+  if (in_->squeeze == SqueezeMode::kImplicit) {
+    hdot_ = (h - in_->previous_h_min_m) / in_->time_step_s;
+    dhdot_dh_ = 1.0 / in_->time_step_s;
+  } else {
+    hdot_ = in_->squeeze_rate_m_per_s;
+    dhdot_dh_ = 0.0;
+  }
+  // h ≤ σ: the pressure flow factor vanishes and the section carries load by asperities
+  // only (PHYSICS.md); no attached film either once x1 reaches the trailing edge.
+  if ((sigma_ > 0.0 && h <= sigma_) || x1 >= b_) {
+    std::fill(p_.begin(), p_.begin() + n_, 0.0);
+    build_grid(h, 0.0);  // the whole face, for the output arrays
+    return e.load_asperity_N_per_m;
+  }
+  build_grid(h, x1);
+  solve_pressure(h, true);
+  const int n = n_;
+  double load = 0.0, dl_h = 0.0, dl_x1 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    if (p_[i] <= 0.0) continue;
+    const int l = std::max(i - 1, 0);
+    const int r = std::min(i + 1, n - 1);
+    const double w = 0.5 * (s_[r] - s_[l]);
+    const double dw = 0.5 * (ds_dx1_[r] - ds_dx1_[l]);
+    const double dwh = 0.5 * (ds_dh_[r] - ds_dh_[l]);
+    load += w * p_[i];
+    dl_h += w * dp_h_[i] + dwh * p_[i];
+    dl_x1 += w * dp_x1_[i] + dw * p_[i];
+  }
+  e.load_hydro_N_per_m = load;
+  e.d_hydro_d_h = dl_h;
+  e.d_hydro_d_x1 = dl_x1;
+  // Inlet flux q(x1) = q_{½} + ḣ (s_{½} − s_0), q = −k p'/12 + U h_e/2 (from eq. 5).
+  // The pressure gradient is taken from the cavitated field (p ≥ 0): where the film would
+  // go sub-ambient it cavitates and sucks in no oil (for Reynolds conditions p ≥ 0 anyway).
+  const double d0 = s_[1] - s_[0];
+  const bool p1_positive = p_[1] > 0.0;
+  const double dp01 = (p1_positive ? p_[1] : 0.0) - p_[0];
+  e.inlet_flux_m2_per_s = -kmid_[0] * dp01 / (12.0 * d0) + 0.5 * u_ * hemid_[0] + hdot_ * 0.5 * d0;
+  // Its derivatives, wrt h (film +1 everywhere, nodes move with ℓ(h)) and wrt x1.
+  auto dflux = [&](const double* ds, const double* dp, double dh, double dhdot) noexcept {
+    const double dd = ds[1] - ds[0];
+    const double dsm = 0.5 * (ds[0] + ds[1]);
+    const double dhm = dh + gs_mid_[0] * dsm;
+    const double dp1 = p1_positive ? dp[1] : 0.0;
+    return -(dkmid_[0] * dhm * dp01 + kmid_[0] * dp1) / (12.0 * d0) +
+           kmid_[0] * dp01 * dd / (12.0 * d0 * d0) + 0.5 * u_ * dhemid_[0] * dhm +
+           dhdot * 0.5 * d0 + hdot_ * 0.5 * dd;
+  };
+  e.d_flux_d_h = dflux(ds_dh_.data(), dp_h_.data(), 1.0, dhdot_dh_);
+  e.d_flux_d_x1 = dflux(ds_dx1_.data(), dp_x1_.data(), 0.0, 0.0);
+  return e.load_hydro_N_per_m + e.load_asperity_N_per_m;
+}
+
+bool RingSectionSolver::evaluate(const SectionInputs& in, double h_min_m, double x1_m,
+                                 FilmEvaluation& out) noexcept {
+  if (!prepare(in) || !std::isfinite(h_min_m) || h_min_m <= 0.0 || !std::isfinite(x1_m) ||
+      x1_m < 0.0 || x1_m >= in.profile.width_m()) {
+    return false;
+  }
+  eval(h_min_m, x1_m, out);
+  return true;
+}
+
+// For a starved section at film h: the attachment point x1 where q(x1) = U h̄, with dx1/dh.
+// Returns 0 when the flooded film needs no more than the supply, b_ when no attached film
+// can carry the supplied flux (it cannot even fill the narrowest gap).
+double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double& dx1_dh) noexcept {
+  dx1_dh = 0.0;
+  const double q_bar = supply_flux_;
+  eval(h, 0.0, e);
+  if (e.inlet_flux_m2_per_s - q_bar <= 0.0) return 0.0;
+  const double s_min = s_min_;
+  auto no_film = [&]() noexcept {
+    eval(h, b_, e);
+    return b_;
+  };
+  if (s_min <= 1e-9 * b_) return no_film();
+  double lo = 0.0;
+  double hi = s_min;
+  eval(h, hi, e);
+  if (e.inlet_flux_m2_per_s - q_bar > 0.0) {
+    // Squeeze or gas pressure can still let a film that starts on the diverging side carry
+    // the supplied flux: look for the first sign change downstream of the minimum.
+    constexpr int kSamples = 6;
+    bool found = false;
+    for (int k = 1; k <= kSamples && !found; ++k) {
+      const double xk = s_min + (b_ - s_min) * k / (kSamples + 1.0);
+      eval(h, xk, e);
+      if (e.inlet_flux_m2_per_s - q_bar <= 0.0) {
+        lo = s_min + (b_ - s_min) * (k - 1) / (kSamples + 1.0);
+        hi = xk;
+        found = true;
+      }
+    }
+    if (!found) return no_film();
+  }
+  // First guess: the Couette estimate h(x1) = 2h̄ on the converging side (eq. 22).
+  const double target = 2.0 * in_->supplied_film_m - h;
+  double x = 0.5 * (lo + hi);
+  if (lo == 0.0) {
+    double a = lo, c = hi;
+    auto drop = [&](double s) noexcept { return in_->profile.drop_m(downstroke_ ? b_ - s : s); };
+    if (target <= 0.0) {
+      x = hi * (1.0 - 1e-6);
+    } else if (drop(lo) > target) {
+      for (int k = 0; k < 40; ++k) {
+        const double m = 0.5 * (a + c);
+        (drop(m) > target ? a : c) = m;
+      }
+      x = 0.5 * (a + c);
+    } else {
+      x = 0.5 * hi * 1e-3;
+    }
+  }
+  x = std::clamp(x, lo + 1e-9 * b_, hi - 1e-9 * b_);
+  for (int it = 0; it < in_->max_iterations; ++it) {
+    eval(h, x, e);
+    const double r = e.inlet_flux_m2_per_s - q_bar;
+    if (std::abs(r) <= 1e-11 * q_bar) break;
+    (r > 0.0 ? lo : hi) = x;
+    double xn = x - r / e.d_flux_d_x1;
+    if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
+    if (hi - lo < 1e-13 * b_) break;
+    x = xn;
+  }
+  if (e.d_flux_d_x1 != 0.0) dx1_dh = -e.d_flux_d_h / e.d_flux_d_x1;
+  return x;
+}
+
+// h_b (§3.5.1): the clearance at which the asperities alone carry f_r, F_a(h_b) = f_r.
+// Safeguarded Newton on ln F_a(ln h), bracketed; 0 for smooth surfaces.
+double RingSectionSolver::solve_h_b(double f_r) const noexcept {
+  if (sigma_ <= 0.0) return 0.0;
+  double lo = 0.0, hi = kInf;  // F_a(lo) > f_r > F_a(hi)
+  double h = sigma_;
+  for (int it = 0; it < 100; ++it) {
+    double d = 0.0;
+    const double f = asperity(h, d);
+    if (std::abs(f - f_r) <= 1e-12 * f_r) return h;
+    (f > f_r ? lo : hi) = h;
+    if (lo > 0.0 && std::isfinite(hi) && hi - lo <= 1e-14 * hi) return h;
+    double hn = kNaN;
+    if (f > 0.0 && d < 0.0) hn = h * std::exp(-std::log(f / f_r) * f / (h * d));
+    if (!(hn > lo && hn < hi)) {
+      if (lo > 0.0 && std::isfinite(hi)) {
+        hn = std::sqrt(lo * hi);
+      } else {
+        hn = lo > 0.0 ? 2.0 * h : 0.5 * h;
+      }
+    }
+    h = hn;
+  }
+  return h;
+}
+
+double RingSectionSolver::critical_film_m(const SectionInputs& in) noexcept {
+  if (!prepare(in) || !std::isfinite(in.applied_load_N_per_m) || in.applied_load_N_per_m <= 0.0) {
+    return kNaN;
+  }
+  return solve_h_b(in.applied_load_N_per_m);
+}
+
+SectionStatus RingSectionSolver::solve_film(const SectionInputs& in, double h_min_m,
+                                            SectionResult& out) noexcept {
+  reset(out);
+  if (!prepare(in) || !std::isfinite(h_min_m) || h_min_m <= 0.0) {
+    finish(kNaN, 0.0, out);
+    return out.status = SectionStatus::kInvalidInput;
+  }
+  FilmEvaluation e;
+  double dx1 = 0.0;
+  const double x1 = std::isfinite(supply_flux_) ? starved_attachment(h_min_m, e, dx1) : 0.0;
+  finish(h_min_m, x1, out);
+  out.residual_rel = 0.0;
+  out.status = in.viscosity_in_range ? SectionStatus::kConverged : SectionStatus::kOutOfTableRange;
+  return out.status;
+}
+
+SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResult& out) noexcept {
+  reset(out);
+  if (!prepare(in) || !std::isfinite(in.applied_load_N_per_m) || in.applied_load_N_per_m <= 0.0) {
+    finish(kNaN, 0.0, out);
+    return out.status = SectionStatus::kInvalidInput;
+  }
+  const double f_r = in.applied_load_N_per_m;
+  const double tol = in.tolerance * f_r;
+  int evaluations = 0;
+  FilmEvaluation e;
+  bool starved_mode = false;
+
+  // Total load and its total derivative at film h; x1 from the flux balance when starved.
+  auto value = [&](double h, double& df, double& x1) noexcept -> double {
+    ++evaluations;
+    if (!starved_mode) {
+      x1 = 0.0;
+      const double f = eval(h, 0.0, e);
+      df = e.d_hydro_d_h + e.d_asperity_d_h;
+      // Flooded: below σ the film cannot exist; treat as "too thin" (F → ∞ as h → σ⁺).
+      if (sigma_ > 0.0 && h <= sigma_) return kInf;
+      return f;
+    }
+    double dx1 = 0.0;
+    x1 = starved_attachment(h, e, dx1);
+    df = e.d_hydro_d_h + e.d_hydro_d_x1 * dx1 + e.d_asperity_d_h;
+    return e.load_hydro_N_per_m + e.load_asperity_N_per_m;
+  };
+
+  // Safeguarded Newton in u = ln h on F(h) = F_R; lo: F > F_R (film too thin), hi: F < F_R.
+  struct Outcome {
+    double h, x1;
+    bool converged, no_equilibrium;
+    bool detachment{false};
+    double hydro_scale{1.0};
+  };
+  auto newton = [&](double h, double lo, double hi) noexcept -> Outcome {
+    double x1 = 0.0;
+    double best_h = h, best_r = kInf, best_x1 = 0.0;
+    double lo_x1 = 0.0, lo_hydro = 0.0, lo_asp = 0.0, lo_r = kInf, hi_r = -kInf;
+    for (int it = 0; it < in.max_iterations; ++it) {
+      double df = 0.0;
+      const double f = value(h, df, x1);
+      const double r = f - f_r;
+      if (std::abs(r) < best_r) {
+        best_r = std::abs(r);
+        best_h = h;
+        best_x1 = x1;
+      }
+      if (std::abs(r) <= tol) return {h, x1, true, false};
+      if (r > 0.0) {
+        if (h >= lo) {
+          lo = h;
+          lo_x1 = x1;
+          lo_hydro = e.load_hydro_N_per_m;
+          lo_asp = e.load_asperity_N_per_m;
+          lo_r = r;
+        }
+      } else if (h <= hi) {
+        hi = h;
+        hi_r = r;
+      }
+      if (hi <= lo * (1.0 + 1e-9)) {
+        // A jump, not a root: the load falls across the bracket by much more than the
+        // tolerance. In the starved case that is the film-detachment limit.
+        if (starved_mode && lo_hydro > 0.0 && lo_r > tol && hi_r < -tol) {
+          return {lo, lo_x1, false, false, true, (f_r - lo_asp) / lo_hydro};
+        }
+        return {h, x1, false, false};
+      }
+      // Newton on ln F(ln h) = ln F_R: exact in one step for a power law F ∝ h^−m, which the
+      // hydrodynamic load nearly is, so it converges from far guesses in few steps.
+      double un = kNaN;
+      if (std::isfinite(f) && f > 0.0 && df < 0.0 && std::isfinite(df)) {
+        un = std::log(h) - std::log(f / f_r) * f / (h * df);
+      }
+      const double ul = lo > 0.0 ? std::log(lo) : -kInf;
+      const double uh = std::isfinite(hi) ? std::log(hi) : kInf;
+      const double uc = std::log(h);
+      if (!(un > ul && un < uh) || std::abs(un - uc) > std::log(16.0)) {
+        if (lo > 0.0 && std::isfinite(hi)) {
+          un = 0.5 * (ul + uh);
+        } else if (lo > 0.0) {
+          un = uc + std::log(4.0);  // need a thicker film
+        } else {
+          un = uc - std::log(4.0);  // need a thinner film
+        }
+      }
+      h = std::exp(un);
+      if (h > kMaxFilm_m) {
+        double d = 0.0;
+        double xm = 0.0;
+        if (value(kMaxFilm_m, d, xm) > f_r) return {kMaxFilm_m, xm, false, true};
+        h = std::sqrt(std::max(lo, 1e-12) * kMaxFilm_m);
+      }
+      if (h < 1e-12) return {best_h, best_x1, false, false};
+    }
+    return {best_h, best_x1, false, false};
+  };
+
+  // 1) Fully flooded. First guess: the infinite-width barrel, W = 2μUR/h (R = b²/8δ).
+  const double lo0 = sigma_ > 0.0 ? sigma_ : 0.0;
+  double guess = sigma_ > 0.0 ? 3.0 * sigma_ : 1e-6;
+  const double crown = in.profile.crown_height_m();
+  if (u_ > 0.0 && crown > 0.0) {
+    guess = 2.0 * mu_ * u_ * b_ * b_ / (8.0 * crown * f_r);
+    guess = std::clamp(guess, sigma_ > 0.0 ? 1.5 * sigma_ : 1e-8, 1e-4);
+  }
+  want_x1_ = false;
+  Outcome ff = newton(guess, lo0, kInf);
+  want_x1_ = true;
+  Outcome result = ff;
+  double h_b = 0.0;
+  if (ff.converged && std::isfinite(supply_flux_)) {
+    eval(ff.h, 0.0, e);
+    if (e.inlet_flux_m2_per_s > supply_flux_) {
+      // 2) Starved (§3.5.3). h_b: asperities alone carry F_R.
+      starved_mode = true;
+      h_b = solve_h_b(f_r);
+      double lo = sigma_ > 0.0 ? std::max(h_b, sigma_ * (1.0 + 1e-6)) : 0.0;
+      if (lo >= ff.h) lo = 0.0;
+      // Fast path: Newton on the coupled pair (h_min, x1) — load balance and flux balance —
+      // with the analytic Jacobian. Accepted only inside the bracket (lo, h_ff) with the
+      // attachment ahead of the trailing edge; otherwise the nested, bracketed method
+      // below decides (it also finds the full-boundary and detachment cases).
+      Outcome joint{};
+      bool joint_ok = false;
+      {
+        const double q_bar = supply_flux_;
+        const double hbar = in.supplied_film_m;
+        double h = std::clamp(1.3 * hbar, lo > 0.0 ? 1.01 * lo : 0.01 * ff.h, 0.999 * ff.h);
+        const double s_end = b_ * (1.0 - 1e-9);
+        double x = 0.9 * s_min_;
+        {
+          const double target = 2.0 * hbar - h;  // Couette estimate h(x1) = 2h̄ (eq. 22)
+          if (target > 0.0 && in.profile.drop_m(downstroke_ ? b_ : 0.0) > target) {
+            double a = 0.0, c = s_min_;
+            for (int k = 0; k < 30; ++k) {
+              const double m = 0.5 * (a + c);
+              (in.profile.drop_m(downstroke_ ? b_ - m : m) > target ? a : c) = m;
+            }
+            x = 0.5 * (a + c);
+          }
+        }
+        for (int it = 0; it < in.max_iterations && x > 0.0 && x < s_end; ++it) {
+          ++evaluations;
+          eval(h, x, e);
+          const double r1 = e.load_hydro_N_per_m + e.load_asperity_N_per_m - f_r;
+          const double r2 = e.inlet_flux_m2_per_s - q_bar;
+          if (std::abs(r1) <= tol && std::abs(r2) <= 1e-9 * q_bar) {
+            joint = {h, x, true, false};
+            joint_ok = h > lo && h < ff.h && e.load_hydro_N_per_m > 0.0;
+            break;
+          }
+          const double j11 = e.d_hydro_d_h + e.d_asperity_d_h;
+          const double j12 = e.d_hydro_d_x1;
+          const double j21 = e.d_flux_d_h;
+          const double j22 = e.d_flux_d_x1;
+          const double det = j11 * j22 - j12 * j21;
+          if (!(std::abs(det) > 0.0) || !std::isfinite(det)) break;
+          const double dh = (-r1 * j22 + r2 * j12) / det;
+          const double dx = (-r2 * j11 + r1 * j21) / det;
+          double alpha = 1.0;
+          if (std::abs(dh) > 0.5 * h) alpha = 0.5 * h / std::abs(dh);
+          if (x + alpha * dx <= 0.0) alpha = 0.5 * x / std::abs(dx);
+          if (x + alpha * dx >= s_end) alpha = 0.5 * (s_end - x) / std::abs(dx);
+          h += alpha * dh;
+          x += alpha * dx;
+          if (h <= lo) h = 0.5 * (h - alpha * dh + lo);
+        }
+      }
+      bool full_boundary = false;
+      if (joint_ok) {
+        result = joint;
+      } else if (lo > 0.0) {
+        double d = 0.0, x1 = 0.0;
+        const double f = value(lo, d, x1);
+        if (f <= f_r) full_boundary = true;  // no attached film can help: h = h_b
+      } else if (sigma_ > 0.0) {
+        full_boundary = h_b >= ff.h;
+      }
+      if (joint_ok) {
+      } else if (full_boundary) {
+        result = {h_b, b_, true, false};
+      } else {
+        result = newton(std::sqrt(std::max(lo, 0.25 * ff.h) * ff.h), lo, ff.h);
+      }
+    }
+  }
+  finish(result.h, result.x1, out, result.hydro_scale);
+  out.h_b_m = starved_mode ? h_b : kNaN;
+  out.iterations = evaluations;
+  const double total = out.load_hydro_N_per_m + out.load_asperity_N_per_m;
+  out.residual_rel = (total - f_r) / f_r;
+  if (result.no_equilibrium) {
+    out.status = SectionStatus::kNoEquilibrium;
+  } else if (result.detachment) {
+    out.status = SectionStatus::kDetachmentLimit;
+  } else if (!result.converged) {
+    out.status = SectionStatus::kMaxIterations;
+  } else {
+    out.status =
+        in.viscosity_in_range ? SectionStatus::kConverged : SectionStatus::kOutOfTableRange;
+  }
+  return out.status;
+}
+
+// Fills every output at (h, x1): pressure field, friction, flux, wear, regime.
+void RingSectionSolver::finish(double h, double x1, SectionResult& out,
+                               double hydro_scale) noexcept {
+  out.h_min_m = h;
+  if (!std::isfinite(h)) {
+    out.h0_m = out.h_b_m = out.x1_over_b = kNaN;
+    out.load_hydro_N_per_m = out.load_asperity_N_per_m = out.residual_rel = kNaN;
+    out.stiffness_N_per_m2 = out.friction_viscous_N_per_m = out.friction_boundary_N_per_m = kNaN;
+    out.friction_N_per_m = out.friction_power_W_per_m = out.inlet_flux_m2_per_s = kNaN;
+    out.film_left_m = out.ring_wear_rate_m2_per_s = out.bore_wear_rate_m2_per_s = kNaN;
+    out.n = 0;
+    return;
+  }
+  FilmEvaluation e;
+  if (last_valid_ && h == last_h_ && x1 == last_x1_) {
+    e = last_e_;  // the fields of the last evaluation are still in the workspace
+  } else {
+    eval(h, x1, e);
+  }
+  const int n = n_;
+  if (hydro_scale != 1.0) {
+    for (int i = 0; i < n; ++i) p_[i] *= hydro_scale;
+    e.load_hydro_N_per_m *= hydro_scale;
+    e.d_hydro_d_h *= hydro_scale;
+  }
+  const bool film = !(x1 >= b_) && !(sigma_ > 0.0 && h <= sigma_);
+  out.x1_over_b = std::min(x1, b_) / b_;
+  out.starved = x1 > 0.0;
+  out.load_hydro_N_per_m = e.load_hydro_N_per_m;
+  out.load_asperity_N_per_m = e.load_asperity_N_per_m;
+  out.stiffness_N_per_m2 = -(e.d_hydro_d_h + e.d_asperity_d_h);
+  out.inlet_flux_m2_per_s = film ? e.inlet_flux_m2_per_s : 0.0;
+
+  // Pressure peak (dp/ds = 0) → h0; rupture → outlet flux.
+  int peak = -1;
+  for (int i = 1; i + 1 < n && film; ++i) {
+    if (p_[i] > 0.0 && p_[i] >= p_[i - 1] && p_[i] >= p_[i + 1] && (peak < 0 || p_[i] > p_[peak])) {
+      peak = i;
+    }
+  }
+  if (peak > 0) {
+    const double den = p_[peak - 1] - 2.0 * p_[peak] + p_[peak + 1];
+    const double off = den < 0.0 ? 0.5 * (p_[peak - 1] - p_[peak + 1]) / den : 0.0;
+    const double sp = s_[peak] + off * (s_[peak + 1] - s_[peak]);
+    out.h0_m = h + in_->profile.drop_m(downstroke_ ? b_ - sp : sp);
+  } else {
+    out.h0_m = u_ > 0.0 ? 2.0 * out.inlet_flux_m2_per_s / u_ : 0.0;
+  }
+  // Outlet: the first face after the peak whose downstream node has no pressure.
+  double q_out = 0.0;
+  int rupture = n - 1;
+  if (film) {
+    for (int i = std::max(peak, 1); i < n - 1; ++i) {
+      if (p_[i] <= 0.0) {
+        rupture = i;
+        break;
+      }
+    }
+    const int j = rupture - 1;  // face j = (rupture−1, rupture)
+    const double pa = std::max(p_[j], 0.0);
+    const double pb = std::max(p_[j + 1], 0.0);
+    q_out = -kmid_[j] * (pb - pa) / (12.0 * (s_[j + 1] - s_[j])) + 0.5 * u_ * hemid_[j] -
+            hdot_ * (b_ - 0.5 * (s_[j] + s_[j + 1])) * (rupture == n - 1 ? 1.0 : 0.0);
+    q_out = std::max(q_out, 0.0);
+  }
+  out.film_left_m = u_ > 0.0 ? q_out / u_ : 0.0;
+
+  // Viscous shear on the ring over the attached film: τ = μU/h − (h/2) dp/ds; in the ruptured
+  // zone a partial film of the outlet flux, fill fraction 2 q_out/(U h) ≤ 1.
+  double f_visc = 0.0;
+  if (film && u_ > 0.0) {
+    for (int i = 0; i < n; ++i) {
+      const int l = std::max(i - 1, 0);
+      const int r = std::min(i + 1, n - 1);
+      const double w = 0.5 * (s_[r] - s_[l]);
+      const double hi = h + in_->profile.drop_m(downstroke_ ? b_ - s_[i] : s_[i]);
+      double tau = mu_ * u_ / hi;
+      if (i >= rupture && i > 0) {
+        tau *= std::min(1.0, 2.0 * q_out / (u_ * hi));
+      } else {
+        const double pl = std::max(p_[l], 0.0);
+        const double pr = std::max(p_[r], 0.0);
+        tau -= 0.5 * hi * (pr - pl) / (s_[r] - s_[l]);
+      }
+      f_visc += w * tau;
+    }
+  }
+  out.friction_viscous_N_per_m = f_visc;
+  out.friction_boundary_N_per_m = in_->boundary_friction_coefficient * e.load_asperity_N_per_m;
+  out.friction_N_per_m = out.friction_viscous_N_per_m + out.friction_boundary_N_per_m;
+  out.friction_power_W_per_m = out.friction_N_per_m * u_;
+  out.ring_wear_rate_m2_per_s =
+      archard_volume_rate_m2_per_s(in_->ring_wear, e.load_asperity_N_per_m, u_);
+  out.bore_wear_rate_m2_per_s =
+      archard_volume_rate_m2_per_s(in_->bore_wear, e.load_asperity_N_per_m, u_);
+
+  // Regime (§3.4).
+  const double total = e.load_hydro_N_per_m + e.load_asperity_N_per_m;
+  const double share_a = total > 0.0 ? e.load_asperity_N_per_m / total : 0.0;
+  const double share_h = total > 0.0 ? e.load_hydro_N_per_m / total : 0.0;
+  const double thr = in_->regime_share;
+  // A film that carries nothing (e.g. a parallel face) is still a hydrodynamic film.
+  if (!film || (total > 0.0 && share_h < thr)) {
+    out.regime = Regime::kFullBoundary;
+  } else if (share_a < thr) {
+    out.regime =
+        out.starved ? Regime::kPartiallyFloodedHydrodynamic : Regime::kFullyFloodedHydrodynamic;
+  } else {
+    out.regime = out.starved ? Regime::kPartiallyFloodedMixed : Regime::kFullyFloodedMixed;
+  }
+
+  // Arrays in face coordinate, ascending x.
+  out.n = n;
+  for (int i = 0; i < n; ++i) {
+    const int k = downstroke_ ? n - 1 - i : i;
+    const double s = s_[k];
+    const double x = downstroke_ ? b_ - s : s;
+    out.x_m[i] = x;
+    out.film_m[i] = h + in_->profile.drop_m(x);
+    out.pressure_Pa[i] = film ? std::max(p_[k], 0.0) : 0.0;
+  }
+}
+
+}  // namespace ringguard::models

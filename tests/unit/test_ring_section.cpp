@@ -1,0 +1,458 @@
+// The ring-section solver against solutions it did not produce:
+//  - smooth parabolic face, fully flooded: the closed-form pressure gradient of the
+//    Reynolds equation, dp/ds = 6μU (h − h*)/h³, integrated analytically (arctan forms)
+//    and then by adaptive Simpson quadrature, for half-Sommerfeld and Reynolds conditions;
+//  - the infinite-width limits W = 2 μUR/h0 and 2.4475 μUR/h0;
+//  - a flat face in pure squeeze, W = μ b³ V / h³; Couette friction μUb/h and film h/2;
+//  - derivatives against central finite differences; starvation by its own definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <vector>
+
+#include "no_alloc.hpp"
+#include "ringguard/models/greenwood_tripp.hpp"
+#include "ringguard/models/ring_section.hpp"
+#include "tolerance.hpp"
+
+namespace {
+
+using namespace ringguard::models;
+using ringguard::test::Tolerance;
+
+// ---------- independent reference for the smooth parabolic slider ----------
+struct Parabola {
+  double b, h0, delta;
+  double a() const { return std::sqrt(4.0 * delta / (h0 * b * b)); }
+  // ∫ dt/(1+a²t²)^n, n = 2, 3 (closed forms).
+  double i2(double t) const {
+    const double A = a();
+    const double u = 1 + A * A * t * t;
+    return t / (2 * u) + std::atan(A * t) / (2 * A);
+  }
+  double i3(double t) const {
+    const double A = a();
+    const double u = 1 + A * A * t * t;
+    return t / (4 * u * u) + 3 * t / (8 * u) + 3 * std::atan(A * t) / (8 * A);
+  }
+  double h(double s) const {
+    const double t = s - 0.5 * b;
+    return h0 * (1 + a() * a() * t * t);
+  }
+  double j2(double s) const { return (i2(s - 0.5 * b) - i2(-0.5 * b)) / (h0 * h0); }
+  double j3(double s) const { return (i3(s - 0.5 * b) - i3(-0.5 * b)) / (h0 * h0 * h0); }
+};
+
+double adaptive_simpson(const std::function<double(double)>& f, double a, double b, double fa,
+                        double fm, double fb, double whole, double eps, int depth) {
+  const double m = 0.5 * (a + b);
+  const double lm = 0.5 * (a + m), rm = 0.5 * (m + b);
+  const double flm = f(lm), frm = f(rm);
+  const double left = (m - a) / 6 * (fa + 4 * flm + fm);
+  const double right = (b - m) / 6 * (fm + 4 * frm + fb);
+  if (depth <= 0 || std::abs(left + right - whole) <= 15 * eps) {
+    return left + right + (left + right - whole) / 15;
+  }
+  return adaptive_simpson(f, a, m, fa, flm, fm, left, eps / 2, depth - 1) +
+         adaptive_simpson(f, m, b, fm, frm, fb, right, eps / 2, depth - 1);
+}
+double integrate(const std::function<double(double)>& f, double a, double b, double eps) {
+  const double fa = f(a), fb = f(b), fm = f(0.5 * (a + b));
+  return adaptive_simpson(f, a, b, fa, fm, fb, (b - a) / 6 * (fa + 4 * fm + fb), eps, 50);
+}
+
+// Dimensionless load W h0²/(μ U b²) of the smooth, flooded parabola.
+double reference_load(const Parabola& p, PressureBoundary bc) {
+  double s_end = 0.5 * p.b;  // half-Sommerfeld: antisymmetric p, zero at the crown
+  double hstar = p.j2(p.b) / p.j3(p.b);
+  if (bc == PressureBoundary::kReynolds) {
+    // p(s_c) = p'(s_c) = 0: J2(s_c) − h(s_c) J3(s_c) = 0 downstream of the crown.
+    double lo = 0.5 * p.b, hi = p.b;
+    for (int i = 0; i < 200; ++i) {
+      const double m = 0.5 * (lo + hi);
+      (p.j2(m) - p.h(m) * p.j3(m) > 0 ? lo : hi) = m;
+    }
+    s_end = 0.5 * (lo + hi);
+    hstar = p.h(s_end);
+  }
+  auto pressure = [&](double s) { return 6.0 * (p.j2(s) - hstar * p.j3(s)); };  // per μU
+  const double w = integrate(pressure, 0.0, s_end, 1e-14 * p.b / (p.h0 * p.h0));
+  return w * p.h0 * p.h0 / (p.b * p.b);
+}
+
+SectionInputs smooth_inputs(double b, double delta, double u, PressureBoundary bc, int n) {
+  SectionInputs in;
+  in.profile = FaceProfile::barrel(b, delta);
+  in.ring_velocity_m_per_s = -u;  // upstroke
+  in.viscosity_Pa_s = 0.01;
+  in.contact.sigma_m = 0.0;
+  in.boundary = bc;
+  in.nodes = n;
+  return in;
+}
+
+double solver_load(double ratio, PressureBoundary bc, int n) {
+  const double b = 1.5e-3, h0 = 1e-6, u = 5.0, mu = 0.01;
+  RingSectionSolver solver;
+  SectionResult r;
+  const SectionInputs in = smooth_inputs(b, ratio * h0, u, bc, n);
+  EXPECT_EQ(solver.solve_film(in, h0, r), SectionStatus::kConverged);
+  return r.load_hydro_N_per_m * h0 * h0 / (mu * u * b * b);
+}
+
+class SmoothParabola : public ::testing::TestWithParam<PressureBoundary> {};
+
+TEST_P(SmoothParabola, LoadMatchesClosedFormIntegration) {
+  const PressureBoundary bc = GetParam();
+  std::printf("  %s: delta/h0, reference W*, solver W* (51, 101, 201 nodes), error at 101, order\n",
+              bc == PressureBoundary::kReynolds ? "Reynolds" : "half-Sommerfeld");
+  for (double ratio : {0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0}) {
+    const double ref = reference_load(Parabola{1.5e-3, 1e-6, ratio * 1e-6}, bc);
+    const double w51 = solver_load(ratio, bc, 51);
+    const double w101 = solver_load(ratio, bc, 101);
+    const double w201 = solver_load(ratio, bc, 201);
+    const double e51 = std::abs(w51 - ref) / ref;
+    const double e101 = std::abs(w101 - ref) / ref;
+    const double e201 = std::abs(w201 - ref) / ref;
+    const double order = std::log2(e51 / e101);
+    std::printf("  %7.2f  %.6e  %.6e %.6e %.6e  %.3e  %.2f (%.2f)\n", ratio, ref, w51, w101, w201,
+                e101, order, std::log2(e101 / e201));
+    EXPECT_LE(e101, 5e-3) << "delta/h0 = " << ratio;
+    if (bc == PressureBoundary::kHalfSommerfeld) {
+      // Second order: the error falls 4× per halving of the cell.
+      EXPECT_GT(order, 1.8) << "delta/h0 = " << ratio;
+      EXPECT_LT(order, 2.3) << "delta/h0 = " << ratio;
+    } else {
+      // The rupture point snaps to a node of the complementarity solve, so the error is
+      // O(Δ²) but not monotone; it must stay within the 101-node bound when refined.
+      EXPECT_LE(e201, 2.5e-3) << "delta/h0 = " << ratio;
+      EXPECT_LE(e51, 2e-2) << "delta/h0 = " << ratio;
+    }
+  }
+}
+
+TEST_P(SmoothParabola, InfiniteWidthLimit) {
+  const PressureBoundary bc = GetParam();
+  const double expected = bc == PressureBoundary::kReynolds ? 2.4475 : 2.0;
+  const double b = 1.5e-3, h0 = 1e-6, u = 5.0, mu = 0.01;
+  double prev_err = 1.0;
+  for (double ratio : {1e2, 1e3, 1e4}) {
+    const double delta = ratio * h0;
+    const double radius = b * b / (8.0 * delta);  // h = h0 + x²/(2R)
+    const double ref = reference_load(Parabola{b, h0, delta}, bc) * mu * u * b * b / (h0 * h0);
+    RingSectionSolver solver;
+    SectionResult r;
+    ASSERT_EQ(solver.solve_film(smooth_inputs(b, delta, u, bc, 201), h0, r),
+              SectionStatus::kConverged);
+    const double w_solver = r.load_hydro_N_per_m * h0 / (mu * u * radius);
+    const double w_ref = ref * h0 / (mu * u * radius);
+    std::printf("  delta/h0 %.0e: W h0/(mu U R) reference %.5f, solver %.5f (limit %.4f)\n", ratio,
+                w_ref, w_solver, expected);
+    EXPECT_CLOSE(w_solver, w_ref, ringguard::test::rel(5e-3));
+    const double err = std::abs(w_ref - expected) / expected;
+    EXPECT_LT(err, prev_err);
+    prev_err = err;
+  }
+  EXPECT_LT(prev_err, 2e-2);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothBoundaryConditions, SmoothParabola,
+                         ::testing::Values(PressureBoundary::kHalfSommerfeld,
+                                           PressureBoundary::kReynolds));
+
+TEST(RingSection, FlatFacePureSqueeze) {
+  const double b = 1.2e-3, mu = 0.02, v = 2e-3;
+  for (double h : {0.5e-6, 2e-6, 8e-6}) {
+    SectionInputs in = smooth_inputs(b, 0.0, 0.0, PressureBoundary::kHalfSommerfeld, 101);
+    in.viscosity_Pa_s = mu;
+    in.squeeze_rate_m_per_s = -v;  // approaching
+    RingSectionSolver solver;
+    SectionResult r;
+    ASSERT_EQ(solver.solve_film(in, h, r), SectionStatus::kConverged);
+    EXPECT_CLOSE(r.load_hydro_N_per_m, mu * b * b * b * v / (h * h * h),
+                 ringguard::test::rel(2e-4));
+    // Separating: negative gauge pressure clipped, no load.
+    in.squeeze_rate_m_per_s = v;
+    ASSERT_EQ(solver.solve_film(in, h, r), SectionStatus::kConverged);
+    EXPECT_EQ(r.load_hydro_N_per_m, 0.0);
+  }
+}
+
+TEST(RingSection, FlatFaceCouetteFrictionAndFilmLeft) {
+  const double b = 1.2e-3, mu = 0.02, u = 3.0, h = 2e-6;
+  for (double v : {-u, u}) {
+    SectionInputs in = smooth_inputs(b, 0.0, u, PressureBoundary::kReynolds, 101);
+    in.ring_velocity_m_per_s = v;
+    in.viscosity_Pa_s = mu;
+    RingSectionSolver solver;
+    SectionResult r;
+    ASSERT_EQ(solver.solve_film(in, h, r), SectionStatus::kConverged);
+    EXPECT_NEAR(r.load_hydro_N_per_m, 0.0, 1e-9);
+    EXPECT_CLOSE(r.friction_viscous_N_per_m, mu * u * b / h, ringguard::test::rel(1e-12));
+    EXPECT_CLOSE(r.film_left_m, 0.5 * h, ringguard::test::rel(1e-12));
+    EXPECT_CLOSE(r.friction_power_W_per_m, mu * u * u * b / h, ringguard::test::rel(1e-12));
+  }
+}
+
+// A rough, tilted, gas-loaded section with implicit squeeze: every path of the solver on.
+SectionInputs rough_inputs(PressureBoundary bc) {
+  SectionInputs in;
+  in.profile = FaceProfile::barrel(1.5e-3, 8e-6, 0.1e-3, 2e-4);
+  in.ring_velocity_m_per_s = -4.0;
+  in.viscosity_Pa_s = 0.008;
+  in.contact = {0.3e-6, 0.04, 2e-3, composite_modulus_Pa(210e9, 0.3, 345e9, 0.27)};
+  in.boundary_friction_coefficient = 0.12;
+  in.pressure_top_Pa = 2e5;
+  in.pressure_bottom_Pa = 0.5e5;
+  in.squeeze = SqueezeMode::kImplicit;
+  in.previous_h_min_m = 1.1e-6;
+  in.time_step_s = 1e-4;
+  in.boundary = bc;
+  return in;
+}
+
+TEST(RingSection, DerivativesMatchFiniteDifferences) {
+  for (PressureBoundary bc : {PressureBoundary::kHalfSommerfeld, PressureBoundary::kReynolds}) {
+    for (double v : {-4.0, 2.5}) {
+      SectionInputs in = rough_inputs(bc);
+      in.ring_velocity_m_per_s = v;
+      RingSectionSolver solver;
+      for (double h : {0.6e-6, 1.0e-6, 2.5e-6}) {
+        for (double x1 : {0.0, 0.1e-3, 0.35e-3}) {
+          FilmEvaluation e, ep, em;
+          ASSERT_TRUE(solver.evaluate(in, h, x1, e));
+          const double dh = h * 1e-6;
+          ASSERT_TRUE(solver.evaluate(in, h + dh, x1, ep));
+          ASSERT_TRUE(solver.evaluate(in, h - dh, x1, em));
+          const Tolerance tol{1e-6 * std::abs(e.load_hydro_N_per_m) / h + 1e-3, 2e-4};
+          EXPECT_CLOSE(e.d_hydro_d_h, (ep.load_hydro_N_per_m - em.load_hydro_N_per_m) / (2 * dh),
+                       tol)
+              << "bc " << int(bc) << " v " << v << " h " << h << " x1 " << x1;
+          EXPECT_CLOSE(e.d_asperity_d_h,
+                       (ep.load_asperity_N_per_m - em.load_asperity_N_per_m) / (2 * dh),
+                       Tolerance(1e-3, 1e-5));
+          EXPECT_CLOSE(e.d_flux_d_h, (ep.inlet_flux_m2_per_s - em.inlet_flux_m2_per_s) / (2 * dh),
+                       Tolerance(1e-9, 2e-4));
+          const double dx = 1e-9;
+          ASSERT_TRUE(solver.evaluate(in, h, x1 + dx, ep));
+          if (x1 > 0.0) {
+            ASSERT_TRUE(solver.evaluate(in, h, x1 - dx, em));
+          } else {
+            em = e;
+          }
+          const double span = x1 > 0.0 ? 2 * dx : dx;
+          EXPECT_CLOSE(e.d_hydro_d_x1, (ep.load_hydro_N_per_m - em.load_hydro_N_per_m) / span,
+                       Tolerance(1e-3 * std::abs(e.load_hydro_N_per_m) / 1.5e-3 + 1e-2, 2e-3))
+              << "bc " << int(bc) << " v " << v << " h " << h << " x1 " << x1;
+          EXPECT_CLOSE(e.d_flux_d_x1, (ep.inlet_flux_m2_per_s - em.inlet_flux_m2_per_s) / span,
+                       Tolerance(1e-6, 2e-3))
+              << "bc " << int(bc) << " v " << v << " h " << h << " x1 " << x1;
+        }
+      }
+    }
+  }
+}
+
+TEST(RingSection, PrescribedLoadInvertsPrescribedFilm) {
+  for (PressureBoundary bc : {PressureBoundary::kHalfSommerfeld, PressureBoundary::kReynolds}) {
+    SectionInputs in = rough_inputs(bc);
+    RingSectionSolver solver;
+    for (double h : {0.45e-6, 0.9e-6, 3e-6}) {
+      SectionResult film, load;
+      ASSERT_EQ(solver.solve_film(in, h, film), SectionStatus::kConverged);
+      in.applied_load_N_per_m = film.load_hydro_N_per_m + film.load_asperity_N_per_m;
+      ASSERT_EQ(solver.solve_load(in, load), SectionStatus::kConverged) << h;
+      EXPECT_CLOSE(load.h_min_m, h, ringguard::test::rel(1e-5));
+      EXPECT_LE(std::abs(load.residual_rel), 1e-6);
+      EXPECT_LT(load.iterations, 30);
+    }
+  }
+}
+
+TEST(RingSection, StarvationFollowsItsDefinition) {
+  SectionInputs in = rough_inputs(PressureBoundary::kReynolds);
+  in.squeeze = SqueezeMode::kExplicit;
+  in.pressure_top_Pa = 0.0;
+  in.pressure_bottom_Pa = 0.0;
+  in.applied_load_N_per_m = 600.0;
+  RingSectionSolver solver;
+  SectionResult flooded;
+  ASSERT_EQ(solver.solve_load(in, flooded), SectionStatus::kConverged);
+  ASSERT_FALSE(flooded.starved);
+  const double u = 4.0;
+  // h̄ ≥ h0/2 (here: the flooded inlet flux) → identical to the flooded result.
+  in.supplied_film_m = flooded.inlet_flux_m2_per_s / u * 1.0001;
+  SectionResult same;
+  ASSERT_EQ(solver.solve_load(in, same), SectionStatus::kConverged);
+  EXPECT_EQ(same.h_min_m, flooded.h_min_m);
+  EXPECT_EQ(same.x1_over_b, 0.0);
+  EXPECT_EQ(same.regime, flooded.regime);
+
+  double prev_h = flooded.h_min_m, prev_x1 = 0.0;
+  for (double frac : {0.95, 0.8, 0.6, 0.4, 0.25, 0.15}) {
+    in.supplied_film_m = frac * flooded.inlet_flux_m2_per_s / u;
+    SectionResult r;
+    ASSERT_EQ(solver.solve_load(in, r), SectionStatus::kConverged) << frac;
+    EXPECT_LE(std::abs(r.residual_rel), 1e-6);
+    EXPECT_TRUE(r.starved);
+    EXPECT_LT(r.h_min_m, prev_h) << frac;
+    EXPECT_GT(r.x1_over_b, prev_x1) << frac;
+    // Continuity, eqs. (20)–(22): the film carries exactly the supplied flux U h̄ …
+    EXPECT_CLOSE(r.inlet_flux_m2_per_s, u * in.supplied_film_m, ringguard::test::rel(1e-8));
+    // … and, steady with a Reynolds outlet, leaves it behind on the bore.
+    EXPECT_CLOSE(r.film_left_m, in.supplied_film_m, ringguard::test::rel(2e-2));
+    prev_h = r.h_min_m;
+    prev_x1 = r.x1_over_b;
+  }
+}
+
+TEST(RingSection, SmoothSteadyPeakFilmIsTwiceTheCouetteFilm) {
+  // Eq. (22): at dp/dx = 0 the flux is U h0/2, so h0 = 2q/U.
+  SectionInputs in = smooth_inputs(1.5e-3, 10e-6, 5.0, PressureBoundary::kReynolds, 201);
+  RingSectionSolver solver;
+  SectionResult r;
+  ASSERT_EQ(solver.solve_film(in, 1e-6, r), SectionStatus::kConverged);
+  EXPECT_CLOSE(r.h0_m, 2.0 * r.inlet_flux_m2_per_s / 5.0, ringguard::test::rel(2e-3));
+}
+
+struct RegimeCase {
+  const char* name;
+  double speed, load, supply, sigma;
+  Regime expected;
+};
+
+TEST(RingSection, EachOfTheFiveRegimes) {
+  const std::vector<RegimeCase> cases{
+      {"mid-stroke, flooded, light load", 8.0, 100.0, 0.0, 0.1e-6,
+       Regime::kFullyFloodedHydrodynamic},
+      {"mid-stroke, thin supply", 8.0, 100.0, 1.0e-6, 0.1e-6,
+       Regime::kPartiallyFloodedHydrodynamic},
+      {"near TDC, flooded, heavy load", 0.3, 2000.0, 0.0, 0.3e-6, Regime::kFullyFloodedMixed},
+      {"near TDC, thin supply", 0.3, 2000.0, 0.05e-6, 0.3e-6, Regime::kPartiallyFloodedMixed},
+      // Full boundary needs h_b ≥ σ(…): with φs = σ/h the Couette flux U(h − σ²/h)/2 of a film
+      // near h = σ is tiny, so a film attaches on almost no oil unless the asperities alone
+      // already hold the ring off at λ > 1 — a light load on an almost dry bore.
+      {"near TDC, light load, dry bore", 0.3, 300.0, 0.01e-6, 0.3e-6, Regime::kFullBoundary},
+  };
+  for (const auto& c : cases) {
+    SectionInputs in;
+    in.profile = FaceProfile::barrel(1.5e-3, 6e-6);
+    in.ring_velocity_m_per_s = -c.speed;
+    in.viscosity_Pa_s = 0.01;
+    in.contact = {c.sigma, 0.04, 1e-3, composite_modulus_Pa(210e9, 0.3, 345e9, 0.27)};
+    in.applied_load_N_per_m = c.load;
+    in.supplied_film_m = c.supply;
+    RingSectionSolver solver;
+    SectionResult r;
+    ASSERT_EQ(solver.solve_load(in, r), SectionStatus::kConverged) << c.name;
+    std::printf("  %-34s h_min %.3f um  h/sigma %.2f  x1/b %.3f  asperity share %.3f  -> %s\n",
+                c.name, r.h_min_m * 1e6, r.h_min_m / c.sigma, r.x1_over_b,
+                r.load_asperity_N_per_m / c.load, to_string(r.regime));
+    EXPECT_EQ(r.regime, c.expected) << c.name;
+    // The classification agrees with its definition.
+    const double share_a =
+        r.load_asperity_N_per_m / (r.load_asperity_N_per_m + r.load_hydro_N_per_m);
+    switch (c.expected) {
+      case Regime::kFullyFloodedHydrodynamic:
+      case Regime::kFullyFloodedMixed:
+        EXPECT_EQ(r.x1_over_b, 0.0);
+        break;
+      case Regime::kFullBoundary:
+        EXPECT_EQ(r.load_hydro_N_per_m, 0.0);
+        EXPECT_CLOSE(r.h_min_m, r.h_b_m, ringguard::test::rel(1e-5));
+        break;
+      default:
+        EXPECT_GT(r.x1_over_b, 0.0);
+    }
+    if (c.expected == Regime::kFullyFloodedHydrodynamic ||
+        c.expected == Regime::kPartiallyFloodedHydrodynamic) {
+      EXPECT_LT(share_a, 0.01);
+    }
+    if (c.expected == Regime::kFullyFloodedMixed || c.expected == Regime::kPartiallyFloodedMixed) {
+      EXPECT_GE(share_a, 0.01);
+      EXPECT_LE(share_a, 0.99);
+    }
+    // Archard, eq. (1), by hand from the reported loads.
+    EXPECT_CLOSE(r.bore_wear_rate_m2_per_s,
+                 in.bore_wear.wear_coefficient * r.load_asperity_N_per_m * c.speed /
+                     in.bore_wear.hardness_Pa,
+                 ringguard::test::rel(1e-12));
+    EXPECT_CLOSE(r.friction_boundary_N_per_m, 0.1 * r.load_asperity_N_per_m,
+                 ringguard::test::rel(1e-12));
+  }
+}
+
+TEST(RingSection, InvalidInputIsReportedNotSolved) {
+  RingSectionSolver solver;
+  SectionResult r;
+  SectionInputs in = rough_inputs(PressureBoundary::kHalfSommerfeld);
+  in.applied_load_N_per_m = 100.0;
+  in.viscosity_Pa_s = std::nan("");
+  EXPECT_EQ(solver.solve_load(in, r), SectionStatus::kInvalidInput);
+  EXPECT_TRUE(std::isnan(r.h_min_m));
+  in.viscosity_Pa_s = 0.01;
+  in.nodes = 2;
+  EXPECT_EQ(solver.solve_load(in, r), SectionStatus::kInvalidInput);
+  in.nodes = 101;
+  in.applied_load_N_per_m = -5.0;
+  EXPECT_EQ(solver.solve_load(in, r), SectionStatus::kInvalidInput);
+  in.applied_load_N_per_m = 100.0;
+  in.viscosity_in_range = false;
+  EXPECT_EQ(solver.solve_load(in, r), SectionStatus::kOutOfTableRange);
+  EXPECT_GT(r.h_min_m, 0.0);
+  EXPECT_EQ(solver.solve_film(in, -1e-6, r), SectionStatus::kInvalidInput);
+}
+
+TEST(RingSection, NoEquilibriumWhenFacePressureExceedsLoad) {
+  SectionInputs in = smooth_inputs(1.5e-3, 5e-6, 3.0, PressureBoundary::kHalfSommerfeld, 101);
+  in.pressure_top_Pa = 1e6;
+  in.pressure_bottom_Pa = 1e6;
+  in.applied_load_N_per_m = 100.0;  // less than 1 MPa × 1.5 mm
+  RingSectionSolver solver;
+  SectionResult r;
+  EXPECT_EQ(solver.solve_load(in, r), SectionStatus::kNoEquilibrium);
+}
+
+TEST(RingSection, StrongSqueezeOnAThinSupplyBalancesOrReportsTheDetachmentLimit) {
+  // h̄ = 0.4 µm, a ring 1.1 µm off the bore approaching fast (implicit squeeze): flooded the
+  // film carries ~3 kN/m just below ~1 µm, and just above it no film attaches on the oil
+  // supplied. The model then has a balanced state near h_b with a short film downstream of
+  // the minimum, and the detachment limit near 1 µm. Either answer must be what it says.
+  SectionInputs in = rough_inputs(PressureBoundary::kReynolds);
+  in.applied_load_N_per_m = 500.0;
+  in.supplied_film_m = 0.4e-6;
+  RingSectionSolver solver;
+  SectionResult r;
+  const SectionStatus st = solver.solve_load(in, r);
+  ASSERT_TRUE(st == SectionStatus::kConverged || st == SectionStatus::kDetachmentLimit)
+      << to_string(st);
+  EXPECT_LE(std::abs(r.residual_rel), 1e-6);
+  EXPECT_TRUE(r.starved);
+  if (st == SectionStatus::kConverged) {
+    EXPECT_CLOSE(r.inlet_flux_m2_per_s, 4.0 * in.supplied_film_m, ringguard::test::rel(1e-8));
+    EXPECT_GE(r.h_min_m, r.h_b_m);
+  } else {
+    SectionResult thinner, thicker;
+    ASSERT_EQ(solver.solve_film(in, r.h_min_m * (1 - 1e-6), thinner), SectionStatus::kConverged);
+    ASSERT_EQ(solver.solve_film(in, r.h_min_m * (1 + 1e-6), thicker), SectionStatus::kConverged);
+    EXPECT_GT(thinner.load_hydro_N_per_m + thinner.load_asperity_N_per_m, 500.0);
+    EXPECT_LT(thicker.load_hydro_N_per_m + thicker.load_asperity_N_per_m, 500.0);
+  }
+}
+
+TEST(RingSection, SolveAllocatesNothing) {
+  gt_tables_init();
+  SectionInputs in = rough_inputs(PressureBoundary::kReynolds);
+  in.applied_load_N_per_m = 500.0;
+  in.squeeze = SqueezeMode::kExplicit;
+  in.supplied_film_m = 0.4e-6;
+  RingSectionSolver solver;
+  SectionResult r;
+  SectionStatus st = SectionStatus::kInvalidInput;
+  EXPECT_NO_ALLOCATION(st = solver.solve_load(in, r));
+  EXPECT_EQ(st, SectionStatus::kConverged);
+}
+
+}  // namespace

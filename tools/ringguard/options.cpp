@@ -1,0 +1,46 @@
+#include "options.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace ringguard::cli {
+
+std::string range_text(const NumberSpec& s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s%g … %g%s %s", s.lo_open ? "> " : "", s.lo, s.hi,
+                s.hi_open ? " (excluded)" : "", s.unit);
+  return buf;
+}
+
+bool check_range(const NumberSpec& s, double v, const std::string& where, std::string& error) {
+  const bool below = s.lo_open ? !(v > s.lo) : !(v >= s.lo);
+  const bool above = s.hi_open ? !(v < s.hi) : !(v <= s.hi);
+  if (!std::isfinite(v) || below || above) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "%s: %s = %g is out of range (accepted: %s)", where.c_str(),
+                  s.key, v, range_text(s).c_str());
+    error = buf;
+    return false;
+  }
+  return true;
+}
+
+bool parse_number(const NumberSpec& s, const std::string& text, const std::string& where,
+                  double& out, std::string& error) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(begin, &end);
+  if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
+    error = where + ": " + s.key + ": '" + text +
+            "' is not a finite number (accepted: " + range_text(s) + ")";
+    return false;
+  }
+  if (!check_range(s, v, where, error)) return false;
+  out = v;
+  return true;
+}
+
+}  // namespace ringguard::cli
