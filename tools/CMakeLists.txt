@@ -25,3 +25,12 @@ target_include_directories(ringguardd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/genera
 target_link_libraries(ringguardd PRIVATE ringguard::rt ringguard::bus ringguard::models
                                          CLI11::CLI11)
 ringguard_warnings(ringguardd)
+
+# The daemon must never link the offline solvers (ARCHITECTURE.md): fail the configure if a
+# change makes it do so, directly or through rt/bus.
+foreach(lib ringguardd ringguard_rt ringguard_bus)
+  get_target_property(deps ${lib} LINK_LIBRARIES)
+  if(deps MATCHES "offline")
+    message(FATAL_ERROR "${lib} links ringguard::offline; the daemon must not (ARCHITECTURE.md)")
+  endif()
+endforeach()

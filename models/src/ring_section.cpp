@@ -290,10 +290,15 @@ void RingSectionSolver::solve_pressure(double /*h*/, bool tangents) noexcept {
     }
   };
   Tridiagonal tri{lo_.data(), di_.data(), up_.data(), cp_.data(), den_.data(), n};
-  // The Reynolds active set starts from the previous evaluation's (the LCP solution is
-  // unique, so only the number of sweeps depends on it).
-  if (in_->boundary != PressureBoundary::kReynolds || !active_valid_) {
+  // The Reynolds active set starts from the previous evaluation's cavitated interval,
+  // mapped by position onto this grid (the LCP solution is unique, so only the number of
+  // sweeps depends on the start).
+  if (in_->boundary != PressureBoundary::kReynolds || !active_valid_ || !(cav_hi_ >= cav_lo_)) {
     std::fill(active_.begin(), active_.begin() + n, std::uint8_t{0});
+  } else {
+    for (int i = 0; i < n; ++i) {
+      active_[i] = (s_[i] >= cav_lo_ && s_[i] <= cav_hi_) ? 1 : 0;
+    }
   }
   active_[0] = 0;
   active_[n - 1] = 0;
@@ -328,6 +333,15 @@ void RingSectionSolver::solve_pressure(double /*h*/, bool tangents) noexcept {
       tri.factor();
       std::copy(rhs_.begin(), rhs_.begin() + n, p_.begin());
       tri.solve(p_.data());
+    }
+    // Remember the cavitated interval (as positions) for the next evaluation's start.
+    cav_lo_ = kInf;
+    cav_hi_ = -kInf;
+    for (int i = 1; i + 1 < n; ++i) {
+      if (active_[i] != 0) {
+        cav_lo_ = std::min(cav_lo_, s_[i]);
+        cav_hi_ = std::max(cav_hi_, s_[i]);
+      }
     }
   }
   if (!tangents) return;
@@ -712,11 +726,14 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
       {
         const double q_bar = supply_flux_;
         const double hbar = in.supplied_film_m;
-        double h = std::clamp(1.3 * hbar, lo > 0.0 ? 1.01 * lo : 0.01 * ff.h, 0.999 * ff.h);
+        // Start: the film at attachment carries q̄ by Couette flow, h_e(h_att) = 2h̄ (eq. 22
+        // with the shear flow factor, h_e = h − σ²/h), and h_min lies a little below it.
+        const double h_att = hbar + std::sqrt(hbar * hbar + sigma_ * sigma_);
+        double h = std::clamp(0.8 * h_att, lo > 0.0 ? 1.05 * lo : 0.01 * ff.h, 0.95 * ff.h);
         const double s_end = b_ * (1.0 - 1e-9);
         double x = 0.9 * s_min_;
         {
-          const double target = 2.0 * hbar - h;  // Couette estimate h(x1) = 2h̄ (eq. 22)
+          const double target = h_att - h;
           if (target > 0.0 && in.profile.drop_m(downstroke_ ? b_ : 0.0) > target) {
             double a = 0.0, c = s_min_;
             for (int k = 0; k < 30; ++k) {
@@ -726,14 +743,24 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
             x = 0.5 * (a + c);
           }
         }
-        for (int it = 0; it < in.max_iterations && x > 0.0 && x < s_end; ++it) {
-          ++evaluations;
-          eval(h, x, e);
-          const double r1 = e.load_hydro_N_per_m + e.load_asperity_N_per_m - f_r;
-          const double r2 = e.inlet_flux_m2_per_s - q_bar;
+        // Newton with a backtracking line search on the merit (r1/F_R)² + (r2/q̄)²; gives
+        // up after kJointBudget evaluations (the bracketed method then takes over).
+        constexpr int kJointBudget = 16;
+        auto merit_of = [&](const FilmEvaluation& ev, double& r1, double& r2) noexcept {
+          r1 = ev.load_hydro_N_per_m + ev.load_asperity_N_per_m - f_r;
+          r2 = ev.inlet_flux_m2_per_s - q_bar;
+          return (r1 / f_r) * (r1 / f_r) + (r2 / q_bar) * (r2 / q_bar);
+        };
+        int budget = kJointBudget;
+        double r1 = 0.0, r2 = 0.0;
+        ++evaluations;
+        --budget;
+        eval(h, x, e);
+        double merit = merit_of(e, r1, r2);
+        while (budget > 0) {
           if (std::abs(r1) <= tol && std::abs(r2) <= 1e-9 * q_bar) {
             joint = {h, x, true, false};
-            joint_ok = h > lo && h < ff.h && e.load_hydro_N_per_m > 0.0;
+            joint_ok = h > lo && h < ff.h && x > 0.0 && e.load_hydro_N_per_m > 0.0;
             break;
           }
           const double j11 = e.d_hydro_d_h + e.d_asperity_d_h;
@@ -746,11 +773,31 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
           const double dx = (-r2 * j11 + r1 * j21) / det;
           double alpha = 1.0;
           if (std::abs(dh) > 0.5 * h) alpha = 0.5 * h / std::abs(dh);
-          if (x + alpha * dx <= 0.0) alpha = 0.5 * x / std::abs(dx);
-          if (x + alpha * dx >= s_end) alpha = 0.5 * (s_end - x) / std::abs(dx);
-          h += alpha * dh;
-          x += alpha * dx;
-          if (h <= lo) h = 0.5 * (h - alpha * dh + lo);
+          if (x + alpha * dx <= 0.0) alpha = 0.9 * x / std::abs(dx);
+          if (x + alpha * dx >= s_end) alpha = 0.9 * (s_end - x) / std::abs(dx);
+          if (h + alpha * dh <= lo) alpha = 0.9 * (h - lo) / std::abs(dh);
+          bool accepted = false;
+          FilmEvaluation trial;
+          for (int back = 0; back < 6 && budget > 0; ++back, alpha *= 0.5) {
+            const double ht = h + alpha * dh;
+            const double xt = x + alpha * dx;
+            ++evaluations;
+            --budget;
+            eval(ht, xt, trial);
+            double t1 = 0.0, t2 = 0.0;
+            const double m = merit_of(trial, t1, t2);
+            if (m < (1.0 - 1e-4 * alpha) * merit) {
+              h = ht;
+              x = xt;
+              e = trial;
+              merit = m;
+              r1 = t1;
+              r2 = t2;
+              accepted = true;
+              break;
+            }
+          }
+          if (!accepted) break;
         }
       }
       bool full_boundary = false;

@@ -36,7 +36,6 @@ void run(benchmark::State& state, const SectionInputs& in) {
     iterations = r.iterations;
   }
   state.counters["film_evaluations"] = iterations;
-  state.counters["h_min_um"] = r.h_min_m * 1e6;
 }
 
 void BM_SectionFloodedMidStroke(benchmark::State& s) {

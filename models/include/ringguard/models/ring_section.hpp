@@ -204,7 +204,7 @@ class RingSectionSolver {
       dhdot_dh_{0};
   double supply_flux_{0}, s_min_{0}, asp_coef_{0}, q0_{0}, q1_{0}, q2_{0};
   bool downstroke_{false}, active_valid_{false}, want_x1_{true}, last_valid_{false};
-  double last_h_{0}, last_x1_{0};
+  double last_h_{0}, last_x1_{0}, cav_lo_{1}, cav_hi_{0};
   FilmEvaluation last_e_{};
   int n_{0};
   // Grid and fields in leading-edge coordinate s.
