@@ -5,14 +5,13 @@
 // Numbers are read as text and checked here, so that every bad value — not a number, not
 // finite, out of range, or an inconsistent combination — is reported with the option, the
 // value and the accepted range, and exits with code 2.
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "ringguard/models/greenwood_tripp.hpp"
 
 namespace ringguard::cli {
@@ -37,44 +36,27 @@ struct ContactOptions {
 };
 
 // Accepted ranges, also quoted in --help.
-struct Range {
-  double lo;
-  double hi;
-  bool lo_open;  // lo itself excluded
-  const char* text;
-};
-constexpr Range kLambdaRange{-100.0, 100.0, false, "-100 … 100"};
-constexpr Range kSigmaRange{0.0, 1e-4, false, "0 … 1e-4 m (0 = smooth)"};
-constexpr Range kSigmaBetaEtaRange{0.0, 1.0, true, "0 < σβη ≤ 1"};
-constexpr Range kSigmaOverBetaRange{0.0, 1.0, true, "0 < σ/β ≤ 1"};
-constexpr Range kModulusRange{0.0, 1e13, true, "0 < E ≤ 1e13 Pa"};
-constexpr Range kPoissonRange{-1.0, 0.5, true, "-1 < ν ≤ 0.5"};
+constexpr NumberSpec kLambdaRange{"lambda", "", -100.0, 100.0, false, false, "-100 … 100"};
+constexpr NumberSpec kSigmaRange{
+    "sigma_m", "m", 0.0, 1e-4, false, false, "0 … 1e-4 m (0 = smooth)"};
+constexpr NumberSpec kSigmaBetaEtaRange{"sigma_beta_eta", "", 0.0, 1.0, true, false, "0 < σβη ≤ 1"};
+constexpr NumberSpec kSigmaOverBetaRange{"sigma_over_beta", "", 0.0, 1.0, true, false,
+                                         "0 < σ/β ≤ 1"};
+constexpr NumberSpec kModulusRange{"modulus_Pa", "Pa", 0.0, 1e13, true, false, "0 < E ≤ 1e13 Pa"};
+constexpr NumberSpec kPoissonRange{"nu", "", -1.0, 0.5, true, false, "-1 < ν ≤ 0.5"};
 
 // Parses `text` as a finite number within `r`; on failure prints why and returns false.
-bool parse(const char* option, const std::string& text, const Range& r, double& out) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    std::fprintf(stderr, "ringguard contact: %s: '%s' is not a finite number (accepted: %s)\n",
-                 option, text.c_str(), r.text);
-    return false;
-  }
-  const bool below = r.lo_open ? !(v > r.lo) : !(v >= r.lo);
-  if (below || !(v <= r.hi)) {
-    std::fprintf(stderr, "ringguard contact: %s = %g is out of range (accepted: %s)\n", option, v,
-                 r.text);
-    return false;
-  }
-  out = v;
-  return true;
+bool parse(const char* option, const std::string& text, const NumberSpec& r, double& out) {
+  std::string error;
+  if (parse_number(r, text, option, "", out, error)) return true;
+  std::fprintf(stderr, "ringguard contact: %s\n", error.c_str());
+  return false;
 }
 
 int run(const ContactOptions& o) {
   if (o.lambda.empty()) {
     std::fprintf(stderr, "ringguard contact: --lambda is required (h/σ, accepted: %s)\n",
-                 kLambdaRange.text);
+                 kLambdaRange.accepted);
     return 2;
   }
   if (!o.modulus_Pa.empty() && o.material_given) {

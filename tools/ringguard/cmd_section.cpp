@@ -141,7 +141,7 @@ bool load_toml(const std::string& path, Values& out, std::string& error) {
       error = where + ": " + key + " must be a number (" + range_text(*spec) + ")";
       return false;
     }
-    if (!check_range(*spec, *v, where, error)) return false;
+    if (!check_range(*spec, *v, key, where, error)) return false;
     out.num[key] = *v;
   }
   return true;
@@ -162,7 +162,7 @@ int run(const SectionOptions& o) {
   }
   for (const auto& [key, text] : o.flags) {
     double v = 0.0;
-    if (!parse_number(*find_spec(key), text, flag_of(key.c_str()), v, error)) {
+    if (!parse_number(*find_spec(key), text, flag_of(key.c_str()), "", v, error)) {
       std::fprintf(stderr, "ringguard section: %s\n", error.c_str());
       return 2;
     }

@@ -8,27 +8,33 @@
 namespace ringguard::cli {
 
 std::string range_text(const NumberSpec& s) {
+  if (s.accepted != nullptr) return s.accepted;
   char buf[160];
   std::snprintf(buf, sizeof buf, "%s%g … %g%s %s", s.lo_open ? "> " : "", s.lo, s.hi,
                 s.hi_open ? " (excluded)" : "", s.unit);
   return buf;
 }
 
-bool check_range(const NumberSpec& s, double v, const std::string& where, std::string& error) {
+namespace {
+std::string prefix(const std::string& where) { return where.empty() ? "" : where + ": "; }
+}  // namespace
+
+bool check_range(const NumberSpec& s, double v, const std::string& name, const std::string& where,
+                 std::string& error) {
   const bool below = s.lo_open ? !(v > s.lo) : !(v >= s.lo);
   const bool above = s.hi_open ? !(v < s.hi) : !(v <= s.hi);
   if (!std::isfinite(v) || below || above) {
     char buf[320];
-    std::snprintf(buf, sizeof buf, "%s: %s = %g is out of range (accepted: %s)", where.c_str(),
-                  s.key, v, range_text(s).c_str());
-    error = buf;
+    std::snprintf(buf, sizeof buf, "%s = %g is out of range (accepted: %s)", name.c_str(), v,
+                  range_text(s).c_str());
+    error = prefix(where) + buf;
     return false;
   }
   return true;
 }
 
-bool parse_number(const NumberSpec& s, const std::string& text, const std::string& where,
-                  double& out, std::string& error) {
+bool parse_number(const NumberSpec& s, const std::string& text, const std::string& name,
+                  const std::string& where, double& out, std::string& error) {
   const char* begin = text.c_str();
   char* end = nullptr;
   errno = 0;
@@ -38,7 +44,7 @@ bool parse_number(const NumberSpec& s, const std::string& text, const std::strin
             "' is not a finite number (accepted: " + range_text(s) + ")";
     return false;
   }
-  if (!check_range(s, v, where, error)) return false;
+  if (!check_range(s, v, name, where, error)) return false;
   out = v;
   return true;
 }

@@ -12,19 +12,22 @@ struct NumberSpec {
   const char* unit;  ///< for messages and --help
   double lo;
   double hi;
-  bool lo_open;  ///< lo itself excluded
-  bool hi_open;  ///< hi itself excluded
+  bool lo_open;                    ///< lo itself excluded
+  bool hi_open;                    ///< hi itself excluded
+  const char* accepted = nullptr;  ///< how to state the range, if not "lo … hi unit"
 };
 
 /// "lo … hi unit" with open ends marked.
 [[nodiscard]] std::string range_text(const NumberSpec& s);
 
-/// Checks v against s; on failure writes "<where>: <key> = v is out of range (accepted: …)".
-[[nodiscard]] bool check_range(const NumberSpec& s, double v, const std::string& where,
-                               std::string& error);
+/// Checks v against s; on failure writes "[<where>: ]<name> = v is out of range (accepted: …)".
+/// `name` is the flag or TOML key the value came from; `where` is "file:line" or empty.
+[[nodiscard]] bool check_range(const NumberSpec& s, double v, const std::string& name,
+                               const std::string& where, std::string& error);
 
-/// Parses text as a finite number in range; on failure writes a message naming `where`.
+/// Parses text as a finite number in range; on failure writes a message naming it.
 [[nodiscard]] bool parse_number(const NumberSpec& s, const std::string& text,
-                                const std::string& where, double& out, std::string& error);
+                                const std::string& name, const std::string& where, double& out,
+                                std::string& error);
 
 }  // namespace ringguard::cli
