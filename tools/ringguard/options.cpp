@@ -40,7 +40,7 @@ bool parse_number(const NumberSpec& s, const std::string& text, const std::strin
   errno = 0;
   const double v = std::strtod(begin, &end);
   if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(v)) {
-    error = where + ": " + s.key + ": '" + text +
+    error = prefix(where) + name + ": '" + text +
             "' is not a finite number (accepted: " + range_text(s) + ")";
     return false;
   }
