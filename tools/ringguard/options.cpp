@@ -10,8 +10,8 @@ namespace ringguard::cli {
 std::string range_text(const NumberSpec& s) {
   if (s.accepted != nullptr) return s.accepted;
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%s%g … %g%s %s", s.lo_open ? "> " : "", s.lo, s.hi,
-                s.hi_open ? " (excluded)" : "", s.unit);
+  std::snprintf(buf, sizeof buf, "%s%g … %g%s%s%s", s.lo_open ? "> " : "", s.lo, s.hi,
+                s.hi_open ? " (excluded)" : "", s.unit[0] != '\0' ? " " : "", s.unit);
   return buf;
 }
 
