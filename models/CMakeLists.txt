@@ -21,6 +21,8 @@ add_library(ringguard_models STATIC
   src/wear.cpp
   src/ring_face.cpp
   src/ring_section.cpp
+  src/evaporation.cpp
+  src/bore_film.cpp
 )
 add_library(ringguard::models ALIAS ringguard_models)
 target_include_directories(ringguard_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

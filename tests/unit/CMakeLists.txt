@@ -20,3 +20,6 @@ ringguard_test(NAME test_lubricant LABELS unit
 ringguard_test(NAME test_ring_section LABELS unit
   SOURCES test_ring_section.cpp test_ring_face.cpp
   LIBS ringguard::models)
+ringguard_test(NAME test_bore_film LABELS unit
+  SOURCES test_bore_film.cpp
+  LIBS ringguard::models)
