@@ -127,14 +127,21 @@ bool RingSectionSolver::prepare(const SectionInputs& in) noexcept {
       q1_ = a1;
       q0_ = a0;
     }
-    // Asperity quadrature nodes in face coordinate (see asperity()).
-    const double delta = in.profile.crown_height_m();
+    // Asperity quadrature nodes in face coordinate (see asperity()); rebuilt only when the
+    // face, σ or N changed since the last call (a cycle solve calls this per node and step).
+    const bool same_grid = asp_cached_ && asp_profile_ == in.profile && asp_sigma_ == sigma_ &&
+                           asp_n_ == n_;
+    asp_cached_ = true;
+    asp_profile_ = in.profile;
+    asp_sigma_ = sigma_;
+    asp_n_ = n_;
+    const double delta = same_grid ? 0.0 : in.profile.crown_height_m();
     const double ell = (delta > 0.0 && sigma_ > 0.0) ? b_ * std::sqrt(sigma_ / delta) : kInf;
     const bool simpson = (n_ % 2) == 1;
     const double inv = 1.0 / (n_ - 1);
     const double ea = ell < 4.0 * b_ ? std::asinh((0.0 - x_min) / ell) : 0.0;
     const double eb = ell < 4.0 * b_ ? std::asinh((b_ - x_min) / ell) : 1.0;
-    for (int j = 0; j < n_; ++j) {
+    for (int j = 0; j < n_ && !same_grid; ++j) {
       double w = (simpson ? ((j == 0 || j == n_ - 1) ? 1.0 : ((j % 2) == 1 ? 4.0 : 2.0)) / 3.0
                           : ((j == 0 || j == n_ - 1) ? 0.5 : 1.0)) *
                  inv;
@@ -495,6 +502,23 @@ double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double
     return b_;
   };
   if (s_min <= 1e-9 * b_) return no_film();
+  // Warm start from the previous call's attachment point (a time-stepping caller sees it
+  // move little): a few Newton steps inside (0, s_min); on any doubt, the full search.
+  if (x1_warm_ > 0.0 && x1_warm_ < s_min) {
+    double x = x1_warm_;
+    for (int it = 0; it < 4; ++it) {
+      eval(h, x, e);
+      const double r = e.inlet_flux_m2_per_s - q_bar;
+      if (std::abs(r) <= 1e-11 * q_bar) {
+        if (e.d_flux_d_x1 != 0.0) dx1_dh = -e.d_flux_d_h / e.d_flux_d_x1;
+        x1_warm_ = x;
+        return x;
+      }
+      const double xn = x - r / e.d_flux_d_x1;
+      if (!(xn > 0.0 && xn < s_min) || !std::isfinite(xn)) break;
+      x = xn;
+    }
+  }
   double lo = 0.0;
   double hi = s_min;
   eval(h, hi, e);
@@ -544,6 +568,7 @@ double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double
     x = xn;
   }
   if (e.d_flux_d_x1 != 0.0) dx1_dh = -e.d_flux_d_h / e.d_flux_d_x1;
+  x1_warm_ = x;
   return x;
 }
 

@@ -32,6 +32,7 @@ class FaceProfile {
 
   /// True when the parameters are finite and in range (see the factory comments).
   [[nodiscard]] bool valid() const noexcept { return valid_; }
+  bool operator==(const FaceProfile&) const = default;
   [[nodiscard]] double width_m() const noexcept { return width_m_; }
   [[nodiscard]] ProfileKind kind() const noexcept { return kind_; }
   [[nodiscard]] double crown_height_m() const noexcept { return crown_m_; }

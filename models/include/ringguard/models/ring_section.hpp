@@ -204,8 +204,13 @@ class RingSectionSolver {
       dhdot_dh_{0};
   double supply_flux_{0}, s_min_{0}, asp_coef_{0}, q0_{0}, q1_{0}, q2_{0};
   bool downstroke_{false}, active_valid_{false}, want_x1_{true}, last_valid_{false};
-  double last_h_{0}, last_x1_{0}, cav_lo_{1}, cav_hi_{0};
+  double last_h_{0}, last_x1_{0}, cav_lo_{1}, cav_hi_{0}, x1_warm_{-1.0};
   FilmEvaluation last_e_{};
+  // Asperity quadrature cache (prepare()).
+  bool asp_cached_{false};
+  FaceProfile asp_profile_{};
+  double asp_sigma_{-1.0};
+  int asp_n_{0};
   int n_{0};
   // Grid and fields in leading-edge coordinate s.
   std::array<double, kMaxSectionNodes> s_{}, ds_dx1_{}, ds_dh_{}, asp_g_{}, asp_w_{}, g_mid_{},
