@@ -85,6 +85,8 @@ bool RingSectionSolver::prepare(const SectionInputs& in) noexcept {
   in_ = &in;
   active_valid_ = false;
   last_valid_ = false;
+  evaluations_ = 0;
+  if (!in.warm_start) x1_warm_ = -1.0;
   want_x1_ = true;
   const bool ok =
       in.profile.valid() && std::isfinite(in.ring_velocity_m_per_s) &&
@@ -129,14 +131,22 @@ bool RingSectionSolver::prepare(const SectionInputs& in) noexcept {
     }
     // Asperity quadrature nodes in face coordinate (see asperity()); rebuilt only when the
     // face, σ or N changed since the last call (a cycle solve calls this per node and step).
-    const bool same_grid = asp_cached_ && asp_profile_ == in.profile && asp_sigma_ == sigma_ &&
-                           asp_n_ == n_;
+    const bool same_grid =
+        asp_cached_ && asp_profile_ == in.profile && asp_sigma_ == sigma_ && asp_n_ == n_;
     asp_cached_ = true;
     asp_profile_ = in.profile;
     asp_sigma_ = sigma_;
     asp_n_ = n_;
+    // Contact happens where g(x) is within a few σ of its minimum: for a crown that is a
+    // width b·sqrt(σ/δ), for a wedge (tilted face) 2σ/|g'| — cluster to the narrower one.
     const double delta = same_grid ? 0.0 : in.profile.crown_height_m();
-    const double ell = (delta > 0.0 && sigma_ > 0.0) ? b_ * std::sqrt(sigma_ / delta) : kInf;
+    double ell = (delta > 0.0 && sigma_ > 0.0) ? b_ * std::sqrt(sigma_ / delta) : kInf;
+    if (!same_grid && sigma_ > 0.0) {
+      const double xa = std::clamp(x_min + 0.01 * b_, 0.0, b_);
+      const double xb = std::clamp(x_min - 0.01 * b_, 0.0, b_);
+      const double slope = std::max(std::abs(in.profile.slope(xa)), std::abs(in.profile.slope(xb)));
+      if (slope > 0.0) ell = std::min(ell, 2.0 * sigma_ / slope);
+    }
     const bool simpson = (n_ % 2) == 1;
     const double inv = 1.0 / (n_ - 1);
     const double ea = ell < 4.0 * b_ ? std::asinh((0.0 - x_min) / ell) : 0.0;
@@ -174,7 +184,7 @@ void RingSectionSolver::build_grid(double h, double x1) noexcept {
   const double inv = 1.0 / (n_ - 1);
   const double delta = in_->profile.crown_height_m();
   const double ell = delta > 0.0 ? 0.5 * b_ * std::sqrt(h / delta) : kInf;
-  if (!(ell < 4.0 * b_)) {
+  if (!std::isfinite(ell)) {
     const double len = b_ - x1;
     for (int i = 0; i < n_; ++i) {
       const double xi = i * inv;
@@ -413,6 +423,7 @@ double RingSectionSolver::asperity(double h, double& d_dh) const noexcept {
 
 // The film at (h, x1): hydrodynamic load, inlet flux, asperity load, all with derivatives.
 double RingSectionSolver::eval(double h, double x1, FilmEvaluation& e) noexcept {
+  ++evaluations_;
   const double total = eval_film(h, x1, e);
   last_h_ = h;
   last_x1_ = x1;
@@ -433,7 +444,7 @@ double RingSectionSolver::eval_film(double h, double x1, FilmEvaluation& e) noex
   }
   // h ≤ σ: the pressure flow factor vanishes and the section carries load by asperities
   // only (PHYSICS.md); no attached film either once x1 reaches the trailing edge.
-  if ((sigma_ > 0.0 && h <= sigma_) || x1 >= b_) {
+  if ((sigma_ > 0.0 && h <= sigma_) || x1 >= b_ * (1.0 - 1e-9)) {
     std::fill(p_.begin(), p_.begin() + n_, 0.0);
     build_grid(h, 0.0);  // the whole face, for the output arrays
     return e.load_asperity_N_per_m;
@@ -562,6 +573,7 @@ double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double
     const double r = e.inlet_flux_m2_per_s - q_bar;
     if (std::abs(r) <= 1e-11 * q_bar) break;
     (r > 0.0 ? lo : hi) = x;
+    if (lo >= b_ * (1.0 - 1e-9)) return no_film();  // the root runs onto the trailing edge
     double xn = x - r / e.d_flux_d_x1;
     if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
     if (hi - lo < 1e-13 * b_) break;
@@ -576,6 +588,10 @@ double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double
 // Safeguarded Newton on ln F_a(ln h), bracketed; 0 for smooth surfaces.
 double RingSectionSolver::solve_h_b(double f_r) const noexcept {
   if (sigma_ <= 0.0) return 0.0;
+  {
+    double d = 0.0;
+    if (asperity(1e-6 * sigma_, d) < f_r) return kNaN;  // would need λ < 0: no such clearance
+  }
   double lo = 0.0, hi = kInf;  // F_a(lo) > f_r > F_a(hi)
   double h = sigma_;
   for (int it = 0; it < 100; ++it) {
@@ -616,7 +632,13 @@ SectionStatus RingSectionSolver::solve_film(const SectionInputs& in, double h_mi
   double dx1 = 0.0;
   const double x1 = std::isfinite(supply_flux_) ? starved_attachment(h_min_m, e, dx1) : 0.0;
   finish(h_min_m, x1, out);
+  // With a moving attachment point the film's stiffness includes ∂F_h/∂x₁ · dx₁/dh.
+  if (x1 > 0.0 && x1 < b_ && last_valid_) {
+    out.stiffness_N_per_m2 =
+        -(last_e_.d_hydro_d_h + last_e_.d_hydro_d_x1 * dx1 + last_e_.d_asperity_d_h);
+  }
   out.residual_rel = 0.0;
+  out.iterations = evaluations_;
   out.status = in.viscosity_in_range ? SectionStatus::kConverged : SectionStatus::kOutOfTableRange;
   return out.status;
 }
@@ -629,20 +651,16 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
   }
   const double f_r = in.applied_load_N_per_m;
   const double tol = in.tolerance * f_r;
-  int evaluations = 0;
   FilmEvaluation e;
   bool starved_mode = false;
 
   // Total load and its total derivative at film h; x1 from the flux balance when starved.
   auto value = [&](double h, double& df, double& x1) noexcept -> double {
-    ++evaluations;
     if (!starved_mode) {
       x1 = 0.0;
       const double f = eval(h, 0.0, e);
       df = e.d_hydro_d_h + e.d_asperity_d_h;
-      // Flooded: below σ the film cannot exist; treat as "too thin" (F → ∞ as h → σ⁺).
-      if (sigma_ > 0.0 && h <= sigma_) return kInf;
-      return f;
+      return f;  // below σ: asperities only (PHYSICS.md), eval_film gives F_h = 0
     }
     double dx1 = 0.0;
     x1 = starved_attachment(h, e, dx1);
@@ -727,10 +745,22 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
   const double crown = in.profile.crown_height_m();
   if (u_ > 0.0 && crown > 0.0) {
     guess = 2.0 * mu_ * u_ * b_ * b_ / (8.0 * crown * f_r);
-    guess = std::clamp(guess, sigma_ > 0.0 ? 1.5 * sigma_ : 1e-8, 1e-4);
+    guess = std::clamp(guess, sigma_ > 0.0 ? 1.5 * sigma_ : 1e-8, std::max(1e-4, 1.5 * sigma_));
   }
   want_x1_ = false;
-  Outcome ff = newton(guess, lo0, kInf);
+  Outcome ff{};
+  {
+    // Just above σ the film carries its most; if even that plus the asperities cannot take
+    // F_R, the balance lies below σ, where asperities alone carry the load: h = h_b.
+    double d = 0.0, x = 0.0;
+    const double f_sigma = sigma_ > 0.0 ? value(sigma_ * (1.0 + 1e-6), d, x) : kInf;
+    if (f_sigma < f_r) {
+      const double hb = solve_h_b(f_r);
+      ff = std::isfinite(hb) ? Outcome{hb, 0.0, true, false} : Outcome{sigma_, 0.0, false, true};
+    } else {
+      ff = newton(guess, lo0 > 0.0 ? lo0 * (1.0 + 1e-6) : 0.0, kInf);
+    }
+  }
   want_x1_ = true;
   Outcome result = ff;
   double h_b = 0.0;
@@ -740,7 +770,9 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
       // 2) Starved (§3.5.3). h_b: asperities alone carry F_R.
       starved_mode = true;
       h_b = solve_h_b(f_r);
-      double lo = sigma_ > 0.0 ? std::max(h_b, sigma_ * (1.0 + 1e-6)) : 0.0;
+      double lo = sigma_ > 0.0 ? (std::isfinite(h_b) ? std::max(h_b, sigma_ * (1.0 + 1e-6))
+                                                     : sigma_ * (1.0 + 1e-6))
+                               : 0.0;
       if (lo >= ff.h) lo = 0.0;
       // Fast path: Newton on the coupled pair (h_min, x1) — load balance and flux balance —
       // with the analytic Jacobian. Accepted only inside the bracket (lo, h_ff) with the
@@ -754,7 +786,8 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
         // Start: the film at attachment carries q̄ by Couette flow, h_e(h_att) = 2h̄ (eq. 22
         // with the shear flow factor, h_e = h − σ²/h), and h_min lies a little below it.
         const double h_att = hbar + std::sqrt(hbar * hbar + sigma_ * sigma_);
-        double h = std::clamp(0.8 * h_att, lo > 0.0 ? 1.05 * lo : 0.01 * ff.h, 0.95 * ff.h);
+        const double h_floor = lo > 0.0 ? 1.05 * lo : 0.01 * ff.h;
+        double h = std::clamp(0.8 * h_att, std::min(h_floor, 0.95 * ff.h), 0.95 * ff.h);
         const double s_end = b_ * (1.0 - 1e-9);
         double x = 0.9 * s_min_;
         {
@@ -778,14 +811,25 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
         };
         int budget = kJointBudget;
         double r1 = 0.0, r2 = 0.0;
-        ++evaluations;
         --budget;
         eval(h, x, e);
         double merit = merit_of(e, r1, r2);
         while (budget > 0) {
           if (std::abs(r1) <= tol && std::abs(r2) <= 1e-9 * q_bar) {
             joint = {h, x, true, false};
-            joint_ok = h > lo && h < ff.h && x > 0.0 && e.load_hydro_N_per_m > 0.0;
+            joint_ok =
+                h > lo && h < ff.h && x > 0.0 && e.load_hydro_N_per_m > 0.0 && e.d_flux_d_x1 < 0.0;
+            if (joint_ok) {
+              // The model's own rule must agree: starved at this h, and its attachment search
+              // (warm-started here) lands on the same x₁.
+              const FilmEvaluation at_root = e;
+              x1_warm_ = x;
+              double dx1 = 0.0;
+              const double x_check = starved_attachment(h, e, dx1);
+              joint_ok = std::abs(x_check - x) <= 1e-6 * b_;
+              e = at_root;
+              if (joint_ok) eval(h, x, e);  // leave the root's fields in the workspace
+            }
             break;
           }
           const double j11 = e.d_hydro_d_h + e.d_asperity_d_h;
@@ -806,7 +850,6 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
           for (int back = 0; back < 6 && budget > 0; ++back, alpha *= 0.5) {
             const double ht = h + alpha * dh;
             const double xt = x + alpha * dx;
-            ++evaluations;
             --budget;
             eval(ht, xt, trial);
             double t1 = 0.0, t2 = 0.0;
@@ -837,15 +880,32 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
       }
       if (joint_ok) {
       } else if (full_boundary) {
-        result = {h_b, b_, true, false};
+        // No film, and h_b NaN means not even the asperities can carry F_R.
+        result = std::isfinite(h_b) ? Outcome{h_b, b_, true, false} : Outcome{lo, b_, false, true};
       } else {
         result = newton(std::sqrt(std::max(lo, 0.25 * ff.h) * ff.h), lo, ff.h);
       }
     }
   }
   finish(result.h, result.x1, out, result.hydro_scale);
+  // With a moving attachment point the stiffness includes ∂F_h/∂x₁ · dx₁/dh, dx₁/dh from
+  // the flux balance q(h, x₁) = q̄.
+  if (out.starved && result.x1 < b_ * (1.0 - 1e-9) && last_valid_ && last_e_.d_flux_d_x1 != 0.0) {
+    const double dx1 = -last_e_.d_flux_d_h / last_e_.d_flux_d_x1;
+    out.stiffness_N_per_m2 =
+        -(last_e_.d_hydro_d_h + last_e_.d_hydro_d_x1 * dx1 + last_e_.d_asperity_d_h);
+  }
+  if (result.detachment) {
+    // The limit lies between an attached film and none: a starved section by definition.
+    out.starved = true;
+    if (out.regime == Regime::kFullyFloodedHydrodynamic) {
+      out.regime = Regime::kPartiallyFloodedHydrodynamic;
+    } else if (out.regime == Regime::kFullyFloodedMixed) {
+      out.regime = Regime::kPartiallyFloodedMixed;
+    }
+  }
   out.h_b_m = starved_mode ? h_b : kNaN;
-  out.iterations = evaluations;
+  out.iterations = evaluations_;
   const double total = out.load_hydro_N_per_m + out.load_asperity_N_per_m;
   out.residual_rel = (total - f_r) / f_r;
   if (result.no_equilibrium) {
@@ -886,7 +946,7 @@ void RingSectionSolver::finish(double h, double x1, SectionResult& out,
     e.load_hydro_N_per_m *= hydro_scale;
     e.d_hydro_d_h *= hydro_scale;
   }
-  const bool film = !(x1 >= b_) && !(sigma_ > 0.0 && h <= sigma_);
+  const bool film = !(x1 >= b_ * (1.0 - 1e-9)) && !(sigma_ > 0.0 && h <= sigma_);
   out.x1_over_b = std::min(x1, b_) / b_;
   out.starved = x1 > 0.0;
   out.load_hydro_N_per_m = e.load_hydro_N_per_m;
@@ -902,9 +962,13 @@ void RingSectionSolver::finish(double h, double x1, SectionResult& out,
     }
   }
   if (peak > 0) {
-    const double den = p_[peak - 1] - 2.0 * p_[peak] + p_[peak + 1];
-    const double off = den < 0.0 ? 0.5 * (p_[peak - 1] - p_[peak + 1]) / den : 0.0;
-    const double sp = s_[peak] + off * (s_[peak + 1] - s_[peak]);
+    // Vertex of the parabola through the three nodes around the peak (non-uniform spacing).
+    const double x0 = s_[peak - 1] - s_[peak], x2 = s_[peak + 1] - s_[peak];
+    const double y0 = p_[peak - 1] - p_[peak], y2 = p_[peak + 1] - p_[peak];
+    const double a2 = (y0 * x2 - y2 * x0) / (x0 * x2 * (x0 - x2));
+    const double a1 = (y0 - a2 * x0 * x0) / x0;
+    const double off = a2 < 0.0 ? std::clamp(-a1 / (2.0 * a2), x0, x2) : 0.0;
+    const double sp = s_[peak] + off;
     out.h0_m = h + in_->profile.drop_m(downstroke_ ? b_ - sp : sp);
   } else {
     out.h0_m = u_ > 0.0 ? 2.0 * out.inlet_flux_m2_per_s / u_ : 0.0;
@@ -928,8 +992,11 @@ void RingSectionSolver::finish(double h, double x1, SectionResult& out,
   }
   out.film_left_m = u_ > 0.0 ? q_out / u_ : 0.0;
 
-  // Viscous shear on the ring over the attached film: τ = μU/h − (h/2) dp/ds; in the ruptured
-  // zone a partial film of the outlet flux, fill fraction 2 q_out/(U h) ≤ 1.
+  // Viscous friction over the attached film: the shear on the (flat) bore, τ = μU/h + (h/2)
+  // dp/ds, which by the fluid's momentum balance equals the ring's axial load — its surface
+  // shear μU/h − (h/2)p' plus the pressure on its crowned face p·dh/ds — and whose integral
+  // times U is the viscous dissipation. In the ruptured zone a partial film of the outlet
+  // flux, fill fraction 2 q_out/(U h) ≤ 1.
   double f_visc = 0.0;
   if (film && u_ > 0.0) {
     for (int i = 0; i < n; ++i) {
@@ -943,7 +1010,7 @@ void RingSectionSolver::finish(double h, double x1, SectionResult& out,
       } else {
         const double pl = std::max(p_[l], 0.0);
         const double pr = std::max(p_[r], 0.0);
-        tau -= 0.5 * hi * (pr - pl) / (s_[r] - s_[l]);
+        tau += 0.5 * hi * (pr - pl) / (s_[r] - s_[l]);
       }
       f_visc += w * tau;
     }

@@ -442,6 +442,199 @@ TEST(RingSection, StrongSqueezeOnAThinSupplyBalancesOrReportsTheDetachmentLimit)
   }
 }
 
+TEST(RingSection, FrictionIsTheViscousDissipationOverU) {
+  // Smooth parabola, Reynolds conditions: friction force = ∫₀^{s_c} (μU/h + (h/2) p') ds over
+  // the full film plus the partial film μU h_c/h² beyond rupture, from the closed-form p'.
+  const double b = 1.5e-3, h0 = 1e-6, u = 5.0, mu = 0.01;
+  for (double ratio : {2.0, 6.0, 20.0}) {
+    const Parabola par{b, h0, ratio * h0};
+    double lo = 0.5 * b, hi = b;
+    for (int i = 0; i < 200; ++i) {
+      const double m = 0.5 * (lo + hi);
+      (par.j2(m) - par.h(m) * par.j3(m) > 0 ? lo : hi) = m;
+    }
+    const double sc = 0.5 * (lo + hi);
+    const double hc = par.h(sc);
+    auto full = [&](double s) {
+      const double hs = par.h(s);
+      return mu * u / hs + 0.5 * hs * 6.0 * mu * u * (hs - hc) / (hs * hs * hs);
+    };
+    auto partial = [&](double s) { return mu * u * hc / (par.h(s) * par.h(s)); };
+    const double eps = 1e-10 * mu * u * b / h0;  // absolute, ~1e-10 of the result
+    const double ref = integrate(full, 0.0, sc, eps) + integrate(partial, sc, b, eps);
+    RingSectionSolver solver;
+    SectionResult r;
+    ASSERT_EQ(
+        solver.solve_film(smooth_inputs(b, ratio * h0, u, PressureBoundary::kReynolds, 201), h0, r),
+        SectionStatus::kConverged);
+    EXPECT_CLOSE(r.friction_viscous_N_per_m, ref, ringguard::test::rel(5e-3)) << ratio;
+    EXPECT_GT(r.friction_viscous_N_per_m, 0.0);
+  }
+}
+
+TEST(RingSection, StarvedLoadSolveIsReproducedByTheFilmSolve) {
+  for (PressureBoundary bc : {PressureBoundary::kHalfSommerfeld, PressureBoundary::kReynolds}) {
+    for (double supply : {0.15e-6, 0.3e-6, 0.6e-6}) {
+      for (double load : {300.0, 800.0, 2000.0}) {
+        SectionInputs in = rough_inputs(bc);
+        in.squeeze = SqueezeMode::kExplicit;
+        in.applied_load_N_per_m = load;
+        in.supplied_film_m = supply;
+        RingSectionSolver solver;
+        SectionResult r, f;
+        const SectionStatus st = solver.solve_load(in, r);
+        if (st != SectionStatus::kConverged) continue;
+        ASSERT_EQ(solver.solve_film(in, r.h_min_m, f), SectionStatus::kConverged);
+        EXPECT_CLOSE(f.load_hydro_N_per_m + f.load_asperity_N_per_m, load,
+                     ringguard::test::rel(1e-5))
+            << "bc " << int(bc) << " supply " << supply << " load " << load;
+        EXPECT_CLOSE(f.x1_over_b, r.x1_over_b, Tolerance(1e-6, 0))
+            << "bc " << int(bc) << " supply " << supply << " load " << load;
+      }
+    }
+  }
+}
+
+TEST(RingSection, StarvedStiffnessIsTheTotalDerivative) {
+  SectionInputs in = rough_inputs(PressureBoundary::kHalfSommerfeld);
+  in.squeeze = SqueezeMode::kExplicit;
+  in.supplied_film_m = 0.1e-6;
+  RingSectionSolver solver;
+  for (double h : {0.5e-6, 0.7e-6}) {
+    SectionResult r, rp, rm;
+    ASSERT_EQ(solver.solve_film(in, h, r), SectionStatus::kConverged);
+    ASSERT_TRUE(r.starved) << h << " film left " << r.film_left_m;
+    const double dh = 1e-5 * h;
+    ASSERT_EQ(solver.solve_film(in, h + dh, rp), SectionStatus::kConverged);
+    ASSERT_EQ(solver.solve_film(in, h - dh, rm), SectionStatus::kConverged);
+    const double fd = -((rp.load_hydro_N_per_m + rp.load_asperity_N_per_m) -
+                        (rm.load_hydro_N_per_m + rm.load_asperity_N_per_m)) /
+                      (2 * dh);
+    EXPECT_CLOSE(r.stiffness_N_per_m2, fd, ringguard::test::rel(2e-3)) << h;
+  }
+}
+
+TEST(RingSection, HeavyLoadBelowSigmaIsCarriedByAsperitiesAlone) {
+  SectionInputs in;
+  in.profile = FaceProfile::barrel(1.5e-3, 6e-6);
+  in.ring_velocity_m_per_s = 0.0;
+  in.viscosity_Pa_s = 0.01;
+  in.contact = {0.3e-6, 0.04, 1e-3, composite_modulus_Pa(210e9, 0.3, 345e9, 0.27)};
+  in.applied_load_N_per_m = 2000.0;
+  RingSectionSolver solver;
+  SectionResult r;
+  ASSERT_EQ(solver.solve_load(in, r), SectionStatus::kConverged);
+  EXPECT_LT(r.h_min_m, 0.3e-6);
+  EXPECT_EQ(r.regime, Regime::kFullBoundary);
+  EXPECT_EQ(r.load_hydro_N_per_m, 0.0);
+  EXPECT_LE(std::abs(r.residual_rel), 1e-6);
+  EXPECT_CLOSE(r.h_min_m, solver.critical_film_m(in), ringguard::test::rel(1e-9));
+}
+
+TEST(RingSection, MinimumAtTheTrailingEdgeStaysFinite) {
+  // A wedge whose minimum sits at the trailing edge: the attachment search must not run onto
+  // the edge and divide by a zero cell (found by a random-input review).
+  SectionInputs in;
+  in.profile = FaceProfile::barrel(2.637e-3, 1.319e-7, 5.58e-4, -1.028e-3);
+  in.ring_velocity_m_per_s = -2.33;
+  in.viscosity_Pa_s = 0.01;
+  in.contact = {5.89e-7, 0.04, 1e-3, 1e11};
+  in.applied_load_N_per_m = 754.8;
+  in.supplied_film_m = 8.62e-8;
+  in.squeeze = SqueezeMode::kImplicit;
+  in.previous_h_min_m = 1.67e-6;
+  in.time_step_s = 2.235e-5;
+  in.boundary = PressureBoundary::kReynolds;
+  in.nodes = 338;
+  RingSectionSolver solver;
+  SectionResult r;
+  const SectionStatus st = solver.solve_load(in, r);
+  EXPECT_NE(st, SectionStatus::kInvalidInput);
+  EXPECT_TRUE(std::isfinite(r.h_min_m));
+  EXPECT_TRUE(std::isfinite(r.load_hydro_N_per_m));
+  FilmEvaluation e;
+  ASSERT_TRUE(solver.evaluate(in, 1e-6, 2.637e-3 * (1 - 1e-14), e));
+  EXPECT_TRUE(std::isfinite(e.load_hydro_N_per_m));
+  EXPECT_TRUE(std::isfinite(e.inlet_flux_m2_per_s));
+}
+
+TEST(RingSection, AsperityLoadOfATiltedWedgeConvergesWithNodes) {
+  for (double tilt : {0.01, 0.05}) {
+    SectionInputs in;
+    in.profile = FaceProfile::barrel(1.5e-3, 0.0, 0.0, tilt);
+    in.contact = {0.3e-6, 0.04, 1e-3, 1e11};
+    in.viscosity_Pa_s = 0.01;
+    RingSectionSolver solver;
+    FilmEvaluation e101, e401;
+    in.nodes = 101;
+    ASSERT_TRUE(solver.evaluate(in, 0.3e-6, 0.0, e101));
+    in.nodes = 401;
+    ASSERT_TRUE(solver.evaluate(in, 0.3e-6, 0.0, e401));
+    // Independent: F_a = K σ/|g'| ∫₀^∞ F_{5/2}(λ_min + t) dt for a straight wedge from its
+    // minimum at the edge.
+    const double k = asperity_pressure_coefficient_Pa(in.contact);
+    const double slope = std::tan(tilt);
+    auto f = [&](double t) { return gt_f52_exact(1.0 + t); };
+    const double ref = k * 0.3e-6 / slope * integrate(f, 0.0, 12.0, 1e-14);
+    EXPECT_CLOSE(e101.load_asperity_N_per_m, ref, ringguard::test::rel(1e-2)) << tilt;
+    EXPECT_CLOSE(e401.load_asperity_N_per_m, ref, ringguard::test::rel(1e-3)) << tilt;
+  }
+}
+
+TEST(RingSection, TableProfileOfABarrelGivesTheBarrelsResult) {
+  const double b = 1.5e-3, d = 6e-6;
+  double drop[41];
+  for (int i = 0; i < 41; ++i) {
+    const double u = 2.0 * (i / 40.0 - 0.5);
+    drop[i] = d * u * u;
+  }
+  SectionInputs barrel = rough_inputs(PressureBoundary::kHalfSommerfeld);
+  barrel.profile = FaceProfile::barrel(b, d);
+  SectionInputs table = barrel;
+  table.profile = FaceProfile::table(b, drop, 41);
+  RingSectionSolver solver;
+  SectionResult rb, rt;
+  ASSERT_EQ(solver.solve_film(barrel, 0.8e-6, rb), SectionStatus::kConverged);
+  ASSERT_EQ(solver.solve_film(table, 0.8e-6, rt), SectionStatus::kConverged);
+  EXPECT_CLOSE(rt.load_hydro_N_per_m, rb.load_hydro_N_per_m, ringguard::test::rel(1e-9));
+  EXPECT_CLOSE(rt.load_asperity_N_per_m, rb.load_asperity_N_per_m, ringguard::test::rel(1e-9));
+}
+
+TEST(RingSection, DownstrokeMirrorsTheUpstroke) {
+  SectionInputs up = rough_inputs(PressureBoundary::kReynolds);
+  up.squeeze = SqueezeMode::kExplicit;
+  up.profile = FaceProfile::barrel(1.5e-3, 8e-6, 0.1e-3, 2e-4);
+  up.applied_load_N_per_m = 700.0;
+  up.supplied_film_m = 0.4e-6;
+  SectionInputs down = up;
+  down.ring_velocity_m_per_s = -up.ring_velocity_m_per_s;
+  down.profile = FaceProfile::barrel(1.5e-3, 8e-6, -0.1e-3, -2e-4);  // the face turned over
+  std::swap(down.pressure_top_Pa, down.pressure_bottom_Pa);
+  RingSectionSolver solver;
+  SectionResult ru, rd;
+  ASSERT_EQ(solver.solve_load(up, ru), SectionStatus::kConverged);
+  ASSERT_EQ(solver.solve_load(down, rd), SectionStatus::kConverged);
+  EXPECT_CLOSE(rd.h_min_m, ru.h_min_m, ringguard::test::rel(1e-9));
+  EXPECT_CLOSE(rd.x1_over_b, ru.x1_over_b, Tolerance(1e-9, 0));
+  EXPECT_CLOSE(rd.friction_N_per_m, ru.friction_N_per_m, ringguard::test::rel(1e-9));
+  for (int i = 0; i < ru.n; ++i) {
+    EXPECT_CLOSE(rd.pressure_Pa[ru.n - 1 - i], ru.pressure_Pa[i], Tolerance(1e-6, 1e-9));
+  }
+}
+
+TEST(RingSection, SmallestLargestAndEvenNodeCounts) {
+  for (int n : {5, 6, 100, 401}) {
+    SectionInputs in = rough_inputs(PressureBoundary::kHalfSommerfeld);
+    in.nodes = n;
+    in.applied_load_N_per_m = 500.0;
+    RingSectionSolver solver;
+    SectionResult r;
+    EXPECT_EQ(solver.solve_load(in, r), SectionStatus::kConverged) << n;
+    EXPECT_EQ(r.n, n);
+    EXPECT_LE(std::abs(r.residual_rel), 1e-6) << n;
+  }
+}
+
 TEST(RingSection, SolveAllocatesNothing) {
   gt_tables_init();
   SectionInputs in = rough_inputs(PressureBoundary::kReynolds);

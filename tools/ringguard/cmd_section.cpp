@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 
 #include <toml++/toml.h>
@@ -89,6 +90,7 @@ struct Values {
   };
   std::string direction = "up";
   std::string boundary = "half-sommerfeld";
+  std::set<std::string> given;  // keys set by the TOML file or a flag
   bool has(const char* k) const { return num.count(k) != 0; }
 };
 
@@ -143,6 +145,7 @@ bool load_toml(const std::string& path, Values& out, std::string& error) {
     }
     if (!check_range(*spec, *v, key, where, error)) return false;
     out.num[key] = *v;
+    out.given.insert(key);
   }
   return true;
 }
@@ -167,6 +170,7 @@ int run(const SectionOptions& o) {
       return 2;
     }
     val.num[key] = v;
+    val.given.insert(key);
   }
   if (!o.direction.empty() && !set_choice("direction", o.direction, "--direction", val, error)) {
     std::fprintf(stderr, "ringguard section: %s\n", error.c_str());
@@ -184,7 +188,7 @@ int run(const SectionOptions& o) {
                  "or --load-N-per-m (solve the film)\n");
     return 2;
   }
-  if (val.has("viscosity_Pa_s") && o.flags.count("oil_temp_C") != 0) {
+  if (val.given.count("viscosity_Pa_s") != 0 && val.given.count("oil_temp_C") != 0) {
     std::fprintf(stderr, "ringguard section: give --viscosity-Pa-s or --oil-temp-C, not both\n");
     return 2;
   }

@@ -73,8 +73,9 @@ enum class SectionStatus : std::uint8_t {
                          ///< viscosity they rest on is extrapolated
   kInvalidInput = 3,     ///< an input is non-finite or out of range; nothing was solved and
                          ///< every numeric output is NaN
-  kNoEquilibrium = 4,    ///< the face pressure exceeds the applied load even at
-                         ///< kMaxFilm_m (ring lift-off); outputs are evaluated at kMaxFilm_m
+  kNoEquilibrium = 4,    ///< no film carries F_R: the face pressure exceeds it even at
+                         ///< kMaxFilm_m (ring lift-off; outputs there), or the asperities
+                         ///< cannot carry it at any positive clearance (outputs at h = σ)
   kDetachmentLimit = 5,  ///< starved: the balance falls on the film-detachment limit — just
                          ///< thinner, the attached film carries more than needed; just
                          ///< thicker, no film can attach on the supplied oil. Outputs are at
@@ -116,10 +117,13 @@ struct SectionInputs {
   double previous_h_min_m{0.0};      ///< h_min at the previous step for kImplicit (m)
   double time_step_s{0.0};           ///< step for kImplicit (s), > 0
   PressureBoundary boundary{PressureBoundary::kHalfSommerfeld};
-  int nodes{101};                              ///< N across the face, 5 … kMaxSectionNodes
-  double tolerance{1e-6};                      ///< relative load residual |F − F_R|/F_R
-  int max_iterations{60};                      ///< per Newton loop
-  double regime_share{0.01};                   ///< load share below which a component "is absent"
+  int nodes{101};             ///< N across the face, 5 … kMaxSectionNodes
+  double tolerance{1e-6};     ///< relative load residual |F − F_R|/F_R
+  int max_iterations{60};     ///< per Newton loop
+  double regime_share{0.01};  ///< load share below which a component "is absent"
+  bool warm_start{false};     ///< start the attachment search from this solver's previous x₁
+                              ///< (time stepping: faster; where several attachment points
+                              ///< balance, the result may then depend on the call history)
   WearMaterial ring_wear{kNitridedSteelRing};  ///< Archard k and H of the ring (PHYSICS.md)
   WearMaterial bore_wear{kGreyIronLiner};      ///< Archard k and H of the bore
 };
@@ -205,6 +209,7 @@ class RingSectionSolver {
   double supply_flux_{0}, s_min_{0}, asp_coef_{0}, q0_{0}, q1_{0}, q2_{0};
   bool downstroke_{false}, active_valid_{false}, want_x1_{true}, last_valid_{false};
   double last_h_{0}, last_x1_{0}, cav_lo_{1}, cav_hi_{0}, x1_warm_{-1.0};
+  int evaluations_{0};
   FilmEvaluation last_e_{};
   // Asperity quadrature cache (prepare()).
   bool asp_cached_{false};
