@@ -1,5 +1,17 @@
-# ringguard::offline — full solves, table generation and writers (models, HDF5, TBB).
-add_library(ringguard_offline INTERFACE)
+# ringguard::offline — full solves, table generation and writers (models, HDF5, Eigen).
+# Never linked by the daemon (tools/CMakeLists.txt checks it at configure time).
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+add_library(ringguard_offline STATIC
+  src/ring_fe.cpp
+  src/cycle.cpp
+  src/h5_writer.cpp
+  src/cycle_output.cpp
+)
 add_library(ringguard::offline ALIAS ringguard_offline)
-target_include_directories(ringguard_offline INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ringguard_offline INTERFACE ringguard::models)
+target_include_directories(ringguard_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(ringguard_offline PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(ringguard_offline PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
+target_link_libraries(ringguard_offline PUBLIC ringguard::models Eigen3::Eigen
+                                        PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+ringguard_warnings(ringguard_offline)

@@ -1,6 +1,14 @@
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
+# The engine configuration in TOML (tools/config/README.md): shared by the CLI and, later,
+# the daemon; toml++ stays out of models/.
+add_library(ringguard_config STATIC config/engine_config_toml.cpp)
+add_library(ringguard::config ALIAS ringguard_config)
+target_include_directories(ringguard_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ringguard_config PUBLIC ringguard::models PRIVATE tomlplusplus::tomlplusplus)
+ringguard_warnings(ringguard_config)
+
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ringguard/version.hpp @ONLY)
 
 # The engineer's CLI: subcommands over models/ and offline/.
@@ -9,12 +17,16 @@ add_executable(ringguard
   ringguard/cmd_kinematics.cpp
   ringguard/cmd_contact.cpp
   ringguard/cmd_section.cpp
+  ringguard/cmd_cycle.cpp
+  ringguard/cmd_plot.cpp
   ringguard/options.cpp
 )
 target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_SOURCE_DIR}/ringguard)
-target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::models CLI11::CLI11
+target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::config ringguard::models CLI11::CLI11
                                         tomlplusplus::tomlplusplus)
+target_compile_definitions(ringguard PRIVATE
+  RINGGUARD_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringguard_plot.py")
 ringguard_warnings(ringguard)
 
 # The daemon: rt + bus + models only, never offline (ARCHITECTURE.md).

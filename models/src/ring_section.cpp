@@ -501,50 +501,156 @@ bool RingSectionSolver::evaluate(const SectionInputs& in, double h_min_m, double
 
 // For a starved section at film h: the attachment point x1 where q(x1) = U h̄, with dx1/dh.
 // Returns 0 when the flooded film needs no more than the supply, b_ when no attached film
-// can carry the supplied flux (it cannot even fill the narrowest gap).
+// can carry the supplied flux.
+//
+// x1 is the first zero of r(x) = q(x) − U h̄ downstream of the leading edge, q(x) being the
+// inlet flux of eval_film — the very flux the flooded test r(0) ≤ 0 uses — so x1 → 0
+// continuously as r(0) → 0⁺ (the flooded→starved threshold). r need not fall monotonically
+// up to the minimum clearance: a shorter film has less pressure flow, but the Couette flux
+// U h_e(x1)/2 grows again as x1 moves into thicker film, so r typically falls to a minimum
+// and rises again — well before the minimum clearance when h̄ is close to h_min/2, or when
+// squeeze or the edge pressures add flow. A zero then exists exactly when min r ≤ 0: the
+// search samples r from the leading edge, brackets the first sign change, and when no sample
+// reaches the supply it locates the minimum of r before declaring that no film attaches.
 double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double& dx1_dh) noexcept {
   dx1_dh = 0.0;
   const double q_bar = supply_flux_;
   eval(h, 0.0, e);
-  if (e.inlet_flux_m2_per_s - q_bar <= 0.0) return 0.0;
-  const double s_min = s_min_;
+  const double r0 = e.inlet_flux_m2_per_s - q_bar;
+  if (r0 <= 0.0) return 0.0;
+  const double s_end = b_ * (1.0 - 1e-9);
   auto no_film = [&]() noexcept {
     eval(h, b_, e);
     return b_;
   };
-  if (s_min <= 1e-9 * b_) return no_film();
   // Warm start from the previous call's attachment point (a time-stepping caller sees it
-  // move little): a few Newton steps inside (0, s_min); on any doubt, the full search.
-  if (x1_warm_ > 0.0 && x1_warm_ < s_min) {
+  // move little): a few Newton steps on the falling branch of r (the first zero has
+  // dr/dx1 < 0); on any doubt, the full search.
+  if (x1_warm_ > 0.0 && x1_warm_ < s_end) {
     double x = x1_warm_;
     for (int it = 0; it < 4; ++it) {
       eval(h, x, e);
       const double r = e.inlet_flux_m2_per_s - q_bar;
+      if (!(e.d_flux_d_x1 < 0.0)) break;
       if (std::abs(r) <= 1e-11 * q_bar) {
-        if (e.d_flux_d_x1 != 0.0) dx1_dh = -e.d_flux_d_h / e.d_flux_d_x1;
+        dx1_dh = -e.d_flux_d_h / e.d_flux_d_x1;
         x1_warm_ = x;
         return x;
       }
       const double xn = x - r / e.d_flux_d_x1;
-      if (!(xn > 0.0 && xn < s_min) || !std::isfinite(xn)) break;
+      if (!(xn > 0.0 && xn < s_end) || !std::isfinite(xn)) break;
       x = xn;
     }
   }
+  // Bracket [lo, hi] of the first sign change, r(lo) > 0 ≥ r(hi). Common case first: r falls
+  // once across the converging side, r(s_min) ≤ 0. Otherwise samples in order from the
+  // leading edge over (0, s_min] and on downstream (squeeze or gas pressure can let a film
+  // that starts on the diverging side carry the supply).
+  constexpr int kSamples = 6;
+  std::array<double, 2 * kSamples + 2> xs{}, rs{}, ds{};
+  int m = 0;
+  xs[0] = 0.0;
+  rs[0] = r0;
+  ds[0] = e.d_flux_d_x1;
+  m = 1;
+  const bool converging = s_min_ > 1e-9 * b_ && s_min_ < s_end;
   double lo = 0.0;
-  double hi = s_min;
-  eval(h, hi, e);
-  if (e.inlet_flux_m2_per_s - q_bar > 0.0) {
-    // Squeeze or gas pressure can still let a film that starts on the diverging side carry
-    // the supplied flux: look for the first sign change downstream of the minimum.
-    constexpr int kSamples = 6;
+  double hi = -1.0;
+  double r_smin = 0.0, d_smin = 0.0;
+  if (converging) {
+    eval(h, s_min_, e);
+    r_smin = e.inlet_flux_m2_per_s - q_bar;
+    d_smin = e.d_flux_d_x1;
+    if (r_smin <= 0.0) hi = s_min_;
+  }
+  const double s_down = converging ? s_min_ : 0.0;
+  for (int k = 1; k <= 2 * kSamples + 1 && hi < 0.0; ++k) {
+    double x = 0.0;
+    if (k <= kSamples) {
+      if (!converging) continue;
+      x = s_min_ * k / (kSamples + 1.0);
+    } else if (k == kSamples + 1) {
+      if (!converging) continue;
+      x = s_min_;
+    } else {
+      x = s_down + (b_ - s_down) * (k - kSamples - 1) / (kSamples + 1.0);
+      if (x >= s_end) break;
+    }
+    double r = r_smin, d = d_smin;
+    if (!(converging && k == kSamples + 1)) {
+      eval(h, x, e);
+      r = e.inlet_flux_m2_per_s - q_bar;
+      d = e.d_flux_d_x1;
+    }
+    xs[m] = x;
+    rs[m] = r;
+    ds[m] = d;
+    ++m;
+    if (r <= 0.0) {
+      lo = xs[m - 2];
+      hi = x;
+    }
+  }
+  if (hi < 0.0) {
+    // No sample reaches the supply: refine around the smallest sample to the minimum of r,
+    // stopping at the first point with r ≤ 0 (then the zero lies between it and the last
+    // point left of it, where r > 0).
+    int k = 0;
+    for (int j = 1; j < m; ++j) {
+      if (rs[j] < rs[k]) k = j;
+    }
+    double a = 0.0, ra = 0.0, da = 0.0, c = 0.0, rc = 0.0, dc = 0.0;
+    bool c_known = true;
+    if (ds[k] < 0.0) {  // the minimum lies downstream of sample k
+      a = xs[k];
+      ra = rs[k];
+      da = ds[k];
+      if (k + 1 < m) {
+        c = xs[k + 1];
+        rc = rs[k + 1];
+        dc = ds[k + 1];
+      } else {
+        c = s_end;
+        c_known = false;
+      }
+    } else if (k > 0) {
+      a = xs[k - 1];
+      ra = rs[k - 1];
+      da = ds[k - 1];
+      c = xs[k];
+      rc = rs[k];
+      dc = ds[k];
+    } else {
+      return no_film();  // r rises from the leading edge: the flooded film is the thinnest
+    }
     bool found = false;
-    for (int k = 1; k <= kSamples && !found; ++k) {
-      const double xk = s_min + (b_ - s_min) * k / (kSamples + 1.0);
-      eval(h, xk, e);
-      if (e.inlet_flux_m2_per_s - q_bar <= 0.0) {
-        lo = s_min + (b_ - s_min) * (k - 1) / (kSamples + 1.0);
-        hi = xk;
+    for (int it = 0; it < 60 && !found; ++it) {
+      const double w = c - a;
+      if (w <= 1e-12 * b_) break;
+      double x = 0.5 * (a + c);
+      if (c_known && da < 0.0 && dc > 0.0) {
+        // Intersection of the end tangents: below the minimum for a convex r, so r > 0 there
+        // means r > 0 on the whole interval.
+        const double xt = (rc - ra + da * a - dc * c) / (da - dc);
+        if (ra + da * (xt - a) > 0.0) break;
+        x = std::clamp(xt, a + 0.05 * w, c - 0.05 * w);
+      }
+      eval(h, x, e);
+      const double r = e.inlet_flux_m2_per_s - q_bar;
+      const double d = e.d_flux_d_x1;
+      if (r <= 0.0) {
+        lo = a;
+        hi = x;
         found = true;
+      } else if (d < 0.0) {
+        a = x;
+        ra = r;
+        da = d;
+      } else {
+        c = x;
+        rc = r;
+        dc = d;
+        c_known = true;
       }
     }
     if (!found) return no_film();
@@ -559,8 +665,8 @@ double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double
       x = hi * (1.0 - 1e-6);
     } else if (drop(lo) > target) {
       for (int k = 0; k < 40; ++k) {
-        const double m = 0.5 * (a + c);
-        (drop(m) > target ? a : c) = m;
+        const double mid = 0.5 * (a + c);
+        (drop(mid) > target ? a : c) = mid;
       }
       x = 0.5 * (a + c);
     } else {
@@ -573,7 +679,7 @@ double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double
     const double r = e.inlet_flux_m2_per_s - q_bar;
     if (std::abs(r) <= 1e-11 * q_bar) break;
     (r > 0.0 ? lo : hi) = x;
-    if (lo >= b_ * (1.0 - 1e-9)) return no_film();  // the root runs onto the trailing edge
+    if (lo >= s_end) return no_film();  // the root runs onto the trailing edge
     double xn = x - r / e.d_flux_d_x1;
     if (!(xn > lo && xn < hi)) xn = 0.5 * (lo + hi);
     if (hi - lo < 1e-13 * b_) break;

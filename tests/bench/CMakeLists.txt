@@ -8,3 +8,9 @@ add_executable(ringguard_bench
 )
 target_link_libraries(ringguard_bench PRIVATE ringguard::models benchmark::benchmark_main)
 ringguard_warnings(ringguard_bench)
+
+# The full cycle solve (issue 4 target ≤ 5 s per cycle at 91 × 101 × 0.5°): a plain program.
+add_executable(ringguard_bench_cycle bench_cycle.cpp)
+target_link_libraries(ringguard_bench_cycle PRIVATE ringguard::offline ringguard::config)
+target_compile_definitions(ringguard_bench_cycle PRIVATE RINGGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ringguard_warnings(ringguard_bench_cycle)

@@ -9,3 +9,10 @@ add_test(NAME cli.contact
 add_test(NAME cli.section
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_section.py $<TARGET_FILE:ringguard>)
 set_tests_properties(cli.section cli.contact cli.kinematics cli.ringguardd_check_host PROPERTIES LABELS integration)
+add_test(NAME cli.cycle
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_cycle.py $<TARGET_FILE:ringguard>
+          ${PROJECT_SOURCE_DIR})
+add_test(NAME plot.script
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py
+          ${PROJECT_SOURCE_DIR}/tools/plot/ringguard_plot.py)
+set_tests_properties(cli.cycle plot.script PROPERTIES LABELS integration)

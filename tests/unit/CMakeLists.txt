@@ -23,3 +23,13 @@ ringguard_test(NAME test_ring_section LABELS unit
 ringguard_test(NAME test_bore_film LABELS unit
   SOURCES test_bore_film.cpp
   LIBS ringguard::models)
+ringguard_test(NAME test_ring_fe LABELS unit
+  SOURCES test_ring_fe.cpp
+  LIBS ringguard::offline)
+ringguard_test(NAME test_engine_config LABELS unit
+  SOURCES test_engine_config.cpp
+  LIBS ringguard::config)
+# Whole cycles (~20 s optimised): label slow, so the ASan pass (unit only) skips them.
+ringguard_test(NAME test_cycle LABELS slow
+  SOURCES test_cycle.cpp
+  LIBS ringguard::offline)

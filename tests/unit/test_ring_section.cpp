@@ -7,6 +7,7 @@
 //  - derivatives against central finite differences; starvation by its own definitions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -633,6 +634,127 @@ TEST(RingSection, SmallestLargestAndEvenNodeCounts) {
     EXPECT_EQ(r.n, n);
     EXPECT_LE(std::abs(r.residual_rel), 1e-6) << n;
   }
+}
+
+// Upstroke with a separating ring (implicit squeeze), supply h̄ ≈ 3.24 µm close to h_min/2:
+// from a cycle solve whose Newton could not converge on this section. The flooded inlet
+// flux exceeds U h̄ from h ≈ 5.437 µm; there the inlet flux q(x₁) falls with x₁ to a minimum
+// (near x₁ ≈ 0.3 b) and rises again before the minimum clearance, so the attachment point
+// is the first zero of q(x₁) − U h̄ well upstream of the minimum.
+SectionInputs separating_squeeze_inputs() {
+  SectionInputs in;
+  in.profile = FaceProfile::barrel(1.2e-3, 6e-6, 0.0, 0.0);
+  in.ring_velocity_m_per_s = -6.4018559204231194;
+  in.viscosity_Pa_s = 0.022853069742715178;
+  in.pressure_top_Pa = 76206.609838515054;
+  in.pressure_bottom_Pa = 15241.321967703012;
+  in.applied_load_N_per_m = 311.22815158643783;
+  in.supplied_film_m = 3.2414964428877458e-06;
+  in.squeeze = SqueezeMode::kImplicit;
+  in.previous_h_min_m = 5.4306053555291086e-06;
+  in.time_step_s = 0.00022222222222222223;
+  in.nodes = 41;
+  in.contact = {2e-7, 0.04, 1e-3, 142438379918.25275};
+  in.boundary_friction_coefficient = 0.1;
+  return in;
+}
+
+TEST(RingSection, FloodedToStarvedIsContinuousUnderSeparatingSqueeze) {
+  const SectionInputs in = separating_squeeze_inputs();
+  const double q_bar = std::abs(in.ring_velocity_m_per_s) * in.supplied_film_m;
+  RingSectionSolver solver;
+  SectionResult prev, r;
+  const double h_a = 5.40e-6, h_b = 5.50e-6;
+  const int steps = 1000;
+  const double dh = (h_b - h_a) / steps;
+  bool seen_flooded = false, seen_starved = false;
+  for (int k = 0; k <= steps; ++k) {
+    const double h = h_a + dh * k;
+    ASSERT_EQ(solver.solve_film(in, h, r), SectionStatus::kConverged) << h;
+    const double f = r.load_hydro_N_per_m + r.load_asperity_N_per_m;
+    ASSERT_GT(r.load_hydro_N_per_m, 0.0) << "film detached at h = " << h;
+    ASSERT_LT(r.x1_over_b, 0.2) << h;
+    if (r.starved) {
+      seen_starved = true;
+      // The attachment point is where the attached film carries exactly the supply.
+      EXPECT_CLOSE(r.inlet_flux_m2_per_s, q_bar, ringguard::test::rel(1e-9)) << h;
+    } else {
+      EXPECT_EQ(r.x1_over_b, 0.0);
+      EXPECT_LE(r.inlet_flux_m2_per_s, q_bar * (1 + 1e-12)) << h;
+      seen_flooded = true;
+    }
+    if (k > 0) {
+      const double f_prev = prev.load_hydro_N_per_m + prev.load_asperity_N_per_m;
+      // F is continuous and decreasing: a step changes it by no more than the local
+      // stiffness allows (the threshold is a kink, so the larger of the two sides).
+      const double stiff = std::max(prev.stiffness_N_per_m2, r.stiffness_N_per_m2);
+      EXPECT_LT(f, f_prev) << h;
+      EXPECT_LE(f_prev - f, 1.5 * stiff * dh) << h;
+      // x₁ leaves 0 continuously: dx₁/dh here is below 0.2 b per 0.1 µm.
+      EXPECT_LE(std::abs(r.x1_over_b - prev.x1_over_b), 2e6 * dh) << h;
+    }
+    prev = r;
+  }
+  EXPECT_TRUE(seen_flooded);
+  EXPECT_TRUE(seen_starved);
+}
+
+TEST(RingSection, SeparatingSqueezeLoadSolveConvergesAndMatchesTheFilmSolve) {
+  const SectionInputs in = separating_squeeze_inputs();
+  const double f_r = in.applied_load_N_per_m;
+  for (bool warm : {false, true}) {
+    SectionInputs w = in;
+    w.warm_start = warm;
+    RingSectionSolver solver;
+    SectionResult r;
+    ASSERT_EQ(solver.solve_load(w, r), SectionStatus::kConverged) << warm;
+    EXPECT_LE(std::abs(r.residual_rel), 1e-6);
+    EXPECT_TRUE(r.starved);
+    EXPECT_GT(r.x1_over_b, 0.0);
+    EXPECT_CLOSE(r.inlet_flux_m2_per_s, std::abs(in.ring_velocity_m_per_s) * in.supplied_film_m,
+                 ringguard::test::rel(1e-8));
+    // The prescribed-film evaluation a coupled (cycle) Newton uses gives the same state …
+    SectionResult f;
+    ASSERT_EQ(solver.solve_film(w, r.h_min_m, f), SectionStatus::kConverged);
+    EXPECT_CLOSE(f.load_hydro_N_per_m + f.load_asperity_N_per_m, f_r, ringguard::test::rel(1e-5));
+    EXPECT_CLOSE(f.x1_over_b, r.x1_over_b, Tolerance(1e-6, 0));
+  }
+  // … so Newton on the film solve's F(h) with its stiffness and a backtracking line search
+  // on |F − F_R|, started on the flooded side as a cycle solver would, converges. (Across
+  // the old jump no h had |F − F_R| below ~40 N/m.) The threshold itself is a kink — x₁ =
+  // max(0, …), the stiffness rises ~13× — so undamped Newton may cycle around it; damping
+  // is what a coupled solver needs there.
+  RingSectionSolver solver;
+  SectionResult f;
+  auto residual = [&](double h) {
+    EXPECT_EQ(solver.solve_film(in, h, f), SectionStatus::kConverged);
+    return f.load_hydro_N_per_m + f.load_asperity_N_per_m - f_r;
+  };
+  double h = 5.40e-6;
+  double res = residual(h);
+  bool converged = false;
+  for (int it = 0; it < 30 && !converged; ++it) {
+    if (std::abs(res) <= 1e-8 * f_r) {
+      converged = true;
+      break;
+    }
+    ASSERT_GT(f.stiffness_N_per_m2, 0.0);
+    const double step = res / f.stiffness_N_per_m2;
+    bool accepted = false;
+    for (double alpha = 1.0; alpha > 1e-6 && !accepted; alpha *= 0.5) {
+      const double rt = residual(h + alpha * step);
+      if (std::abs(rt) < (1.0 - 1e-4 * alpha) * std::abs(res)) {
+        h += alpha * step;
+        res = rt;
+        accepted = true;
+      }
+    }
+    ASSERT_TRUE(accepted) << "line search stalled at h = " << h << ", residual " << res;
+    (void)residual(h);  // the accepted point's state (stiffness) for the next step
+  }
+  EXPECT_TRUE(converged) << "last h " << h << ", residual " << res;
+  EXPECT_TRUE(f.starved);
+  EXPECT_GT(f.x1_over_b, 0.0);
 }
 
 TEST(RingSection, SolveAllocatesNothing) {

@@ -25,7 +25,12 @@
 // eq. (22) for a steady film with equal edge pressures and stays defined when gas pressure or
 // squeeze moves the pressure peak. The section is fully flooded when the flooded solution
 // needs no more oil than supplied (U h̄ ≥ q_flooded, i.e. h̄ ≥ h₀/2); otherwise x₁ moves
-// downstream until both eq. (15) and the flux balance hold. When even h_b — the clearance
+// downstream until both eq. (15) and the flux balance hold. x₁ is the first zero of
+// q(x₁) − U h̄ downstream of the leading edge, q(x₁) being the same inlet flux the flooded
+// test uses at x₁ = 0; q need not fall monotonically in x₁ (the Couette flux grows again in
+// thicker film), so x₁ grows continuously from 0 past the threshold and the film detaches
+// (x₁ = b) only when no x₁ brings q down to U h̄. F(h_min) is thus continuous across the
+// flooded→starved threshold, with a kink there (x₁ = max(0, …)). When even h_b — the clearance
 // at which the asperities alone carry F_R — leaves no attached film, the section is in full
 // boundary lubrication at h_min = h_b (§3.5.1).
 //

@@ -1,0 +1,229 @@
+// The engine configuration: everything the offline solvers and (later) the daemon need to
+// know about one engine, as plain values in SI units. Read from TOML by
+// tools/config/engine_config_toml.hpp (which reports file, line, key, value and accepted
+// range); validate() here checks the cross-field rules once more for configurations built
+// in code. The accepted range of every field is stated in its comment and enforced by
+// validate().
+//
+// Coordinates: crank angle θ in degrees, 0–720, 0 = TDC intake. Bore circumferential angle
+// φ from the thrust side (rad, 0–2π, dissertation Fig. 12); bore axial position z measured
+// down from the top of the bore (the cylinder-head deck), in m. The ring face coordinate
+// x runs from the ring's top edge (ring_face.hpp).
+//
+// Setup-time type: vectors are allowed (nothing here is touched on the RT path).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ringguard/models/greenwood_tripp.hpp"
+#include "ringguard/models/lubricant.hpp"
+#include "ringguard/models/wear.hpp"
+
+namespace ringguard::models {
+
+/// A 1-D table y(x): x strictly increasing, linear interpolation, clamped outside
+/// (extrapolation policy: hold the end values). The units of x and y are those of the field
+/// that holds the table (its name and comment say them).
+struct Table1D {
+  std::vector<double> x;
+  std::vector<double> y;
+  [[nodiscard]] bool empty() const noexcept { return x.empty(); }
+  /// y at xq: linear between the bracketing points, exactly y[i] at x[i], y.front() for
+  /// xq ≤ x.front(), y.back() for xq ≥ x.back() (a one-point table is a constant). NaN for a
+  /// NaN xq or an empty table. Requires a table that validate() accepts (x strictly
+  /// increasing, x and y of equal length; with unequal lengths only the common prefix is
+  /// read). Performs no heap allocation.
+  [[nodiscard]] double at(double xq) const noexcept;
+};
+
+/// A map v(φ, z) over the bore surface on a rectangular grid (a measured bore temperature,
+/// distortion or oil-film map, e.g. from the optical engine's IR camera or LIF images).
+/// Periodic in φ: linear between neighbouring angles, across the seam from the last angle to
+/// the first + 2π (one angle: constant in φ). In z: linear, clamped outside (hold the end
+/// rows), like Table1D. The unit of v is that of the field that holds the map.
+struct BoreMap {
+  std::vector<double> angle_rad;  ///< φ grid (rad), strictly increasing, within [0, 2π)
+  std::vector<double> z_m;        ///< z grid (m), strictly increasing, 0 … 1
+  std::vector<double> value;      ///< v at (angle_rad[i], z_m[j]) in value[j·angle_rad.size() + i]
+  [[nodiscard]] bool empty() const noexcept { return value.empty(); }
+  /// v at (φ, z), φ any finite angle (wrapped into [0, 2π)). NaN for a NaN or infinite φ, a
+  /// NaN z, or an empty map. Requires a map that validate() accepts (grids strictly
+  /// increasing, value.size() = angles × z). Performs no heap allocation.
+  [[nodiscard]] double at(double phi_rad, double z_m) const noexcept;
+};
+
+struct EngineGeometry {
+  double bore_m{0.091};            ///< 0.02 … 0.5
+  double stroke_m{0.090};          ///< 0.02 … 0.5 (nominal: 2 × crank radius)
+  double conrod_m{0.1692};         ///< > stroke/2 + |pin offset|, ≤ 2
+  double pin_offset_m{0.0};        ///< |e| < 0.1 bore; sign as in kinematics.hpp
+  double compression_ratio{9.0};   ///< 1.5 … 30 (motored cylinder-pressure model)
+  double top_ring_tdc_z_m{0.005};  ///< axial position of the ring's top edge at TDC, 0 … stroke
+
+  /// Crank radius r = stroke/2 (m), as kinematics.hpp's CrankGeometry takes it.
+  [[nodiscard]] double crank_radius_m() const noexcept { return 0.5 * stroke_m; }
+};
+
+/// kSplit: the real ring, its gap at the anti-thrust side (φ = π); kClosed: an idealised
+/// closed ring, rotationally invariant — for symmetry studies (it cannot breathe).
+enum class RingTopology : std::uint8_t { kSplit, kClosed };
+
+struct RingConfig {
+  double axial_width_m{1.2e-3};        ///< b, 2e-4 … 1e-2
+  double radial_thickness_m{3.5e-3};   ///< a, 5e-4 … 2e-2
+  double crown_height_m{6e-6};         ///< barrel δ, 0 … 1e-4
+  double crown_offset_m{0.0};          ///< |offset| < b/2
+  std::vector<double> profile_drop_m;  ///< optional measured drop at evenly spaced points
+                                       ///< (2 … 64, each |g| ≤ 1e-4); replaces the barrel
+                                       ///< when given
+  double free_gap_m{0.0};              ///< free end gap (m), 0 … 0.1 bore; or use tension
+  double tangential_tension_N{0.0};    ///< tangential tension (N), 0 … 500; exactly one of
+                                       ///< gap and tension > 0 (at most one when the elastic
+                                       ///< pressure is given)
+  double elastic_pressure_Pa{0.0};     ///< derived by the ring FE when 0; otherwise given,
+                                       ///< 0 … 1e7
+  double youngs_modulus_Pa{210e9};     ///< 5e10 … 5e11
+  double poisson_ratio{0.3};           ///< 0 … 0.5
+  RingTopology topology{RingTopology::kSplit};  ///< the ring FE's shape (offline/ring_fe.hpp)
+  WearMaterial wear{kNitridedSteelRing};        ///< is_valid(wear)
+};
+
+/// One bore distortion order: radial deviation A(z)·cos(n(φ − φ0(z))), outward positive,
+/// with A(z) = amplitude_m · axial_scale(z) and φ0(z) = phase_rad + axial_phase_rad(z).
+struct DistortionOrder {
+  int order{2};             ///< 0 … 12 (0 = uniform expansion)
+  double amplitude_m{0.0};  ///< |A| ≤ 1e-4 at the reference; scaled by the axial table
+  double phase_rad{0.0};    ///< φ0, finite
+  Table1D axial_scale;      ///< optional factor (finite) vs z (m); empty = 1 everywhere
+  Table1D axial_phase_rad;  ///< optional phase added to phase_rad (rad, finite) vs z (m);
+                            ///< empty = 0 everywhere
+};
+
+/// A local hot spot on the bore: Gaussian bump of amplitude ΔT, widths are 1/e half-widths.
+struct HotSpot {
+  double angle_rad{0.0};        ///< φ of its centre, 0 … 2π
+  double axial_m{0.0};          ///< z of its centre, 0 … 1
+  double amplitude_K{0.0};      ///< 0 … 500
+  double width_angle_rad{0.1};  ///< > 0 … π
+  double width_axial_m{0.003};  ///< > 0 … 1
+};
+
+struct BoreConfig {
+  double youngs_modulus_Pa{345e9};          ///< bore material (sapphire default), 5e10 … 1e12
+  double poisson_ratio{0.27};               ///< 0 … 0.5
+  double sigma_m{0.2e-6};                   ///< composite roughness σ, 0 … 1e-5
+  double sigma_beta_eta{0.04};              ///< 0 … 1 (excluded 0)
+  double sigma_over_beta{1e-3};             ///< 0 … 1 (excluded 0)
+  double boundary_friction{0.1};            ///< μ_b, 0 … 1
+  WearMaterial wear{kSapphireBore};         ///< is_valid(wear)
+  std::vector<DistortionOrder> distortion;  ///< Fourier orders; or distortion_map_m
+  BoreMap distortion_map_m;     ///< optional measured radial deviation (m, outward), |d| ≤ 1e-4;
+                                ///< replaces the orders (giving both is refused)
+  Table1D temperature_axial_K;  ///< bore temperature vs z (m), z 0 … 1, T 200 … 1000;
+                                ///< exactly one of it and temperature_map_K
+  std::vector<HotSpot> hot_spots;     ///< added to temperature_axial_K (not with the map)
+  BoreMap temperature_map_K;          ///< measured bore temperature (K), 200 … 1000; replaces the
+                                      ///< axial profile and the hot spots
+  double gas_htc_W_per_m2K{400.0};    ///< gas-side heat transfer coefficient for h_D
+                                      ///< (Chilton–Colburn), 1 … 1e5 (assumption)
+  double gas_density_kg_per_m3{1.2};  ///< in the combustion chamber, for h_D, > 0
+  double gas_cp_J_per_kgK{1100.0};    ///< > 0
+  double gas_lewis_number{1.0};       ///< > 0
+
+  /// Bore temperature (K) at (φ, z): temperature_map_K when given, otherwise
+  /// temperature_axial_K(z) plus every hot spot ΔT·exp(−(Δφ/w_φ)² − (Δz/w_z)²), Δφ wrapped
+  /// into [−π, π). NaN when neither is given. Performs no heap allocation.
+  [[nodiscard]] double temperature_K(double phi_rad, double z_m) const noexcept;
+  /// Radial bore distortion (m, outward) at (φ, z): distortion_map_m when given, otherwise
+  /// the sum of the orders (0 without any). Performs no heap allocation.
+  [[nodiscard]] double distortion_m(double phi_rad, double z_m) const noexcept;
+};
+
+struct OilConfig {
+  Lubricant lubricant{};  ///< is_valid(lubricant)
+  OilSpecies species{OilSpecies::kSqualane};
+  double temperature_K{373.15};  ///< oil temperature where not given by the bore, 250 … 500
+};
+
+enum class CylinderPressureModel : std::uint8_t { kTable, kMotoredPolytropic };
+/// Where the film supplied to the ring on an upstroke comes from: the bore film state the
+/// cycle solver carries (kBoreState), supply_constant_m (kConstant), a measured map
+/// supply_map_m (kMap, e.g. LIF data), or unlimited oil (kFlooded).
+enum class SupplyMode : std::uint8_t { kBoreState, kConstant, kFlooded, kMap };
+
+struct OperatingPoint {
+  double speed_rpm{1500.0};          ///< 50 … 20000
+  double intake_pressure_Pa{115e3};  ///< absolute, 1e4 … 1e6
+  CylinderPressureModel pressure_model{CylinderPressureModel::kMotoredPolytropic};
+  double polytropic_index{1.32};         ///< 1 … 1.67
+  Table1D cylinder_pressure_Pa;          ///< absolute vs crank angle (deg) for kTable
+                                         ///< (required then; ignored otherwise)
+  double ambient_pressure_Pa{101325.0};  ///< crankcase / below-ring reference, absolute,
+                                         ///< 1e4 … 1e6
+  double back_pressure_factor{1.0};      ///< ring back pressure = factor × cylinder gauge,
+                                         ///< 0 … 2
+  Table1D back_pressure_Pa;              ///< optional absolute vs crank angle; replaces it
+  double below_ring_factor{0.2};         ///< pressure under the ring = factor × cylinder
+                                         ///< gauge, 0 … 1
+  Table1D piston_tilt_rad;               ///< optional vs crank angle (deg), |tilt| < 0.1
+  Table1D piston_lateral_m;              ///< optional lateral (secondary) displacement of the
+                                         ///< piston axis towards the thrust side (φ = 0) vs
+                                         ///< crank angle (deg), |y| ≤ 1e-3
+  // Every crank-angle table must cover 0 … 720° (first x ≤ 0, last x ≥ 720); pressures in
+  // them are > 0 … 1e8 Pa absolute.
+  SupplyMode supply{SupplyMode::kBoreState};
+  double supply_constant_m{2e-6};  ///< for kConstant, 0 … 1e-4
+  BoreMap supply_map_m;            ///< for kMap (required then; ignored otherwise): supplied
+                                   ///< film (m) vs bore (φ, z), 0 … 1e-4
+};
+
+struct Numerics {
+  double crank_step_deg{0.5};               ///< 0.01 … 5; 720 must be a whole number of steps
+  int nodes_around{91};                     ///< ring FE nodes, 12 … 361
+  int nodes_across{101};                    ///< section nodes, 5 … 401
+  int bore_axial_nodes{120};                ///< bore grid over the swept band, 10 … 2000
+  double tolerance{1e-6};                   ///< relative load residual per node, 1e-12 … 1e-2
+  double coupling_tolerance{1e-7};          ///< ring compliance coupling, relative film change,
+                                            ///< 1e-12 … 1e-2
+  int max_cycles{10};                       ///< 1 … 100
+  double repeat_tolerance{1e-4};            ///< bore film state relative change that ends the run,
+                                            ///< 1e-12 … 1e-1
+  std::string boundary{"half-sommerfeld"};  ///< or "reynolds"
+};
+
+struct EngineConfig {
+  std::string name{"engine"};  ///< non-empty, no control characters
+  EngineGeometry geometry;
+  RingConfig ring;
+  BoreConfig bore;
+  OilConfig oil;
+  OperatingPoint operating;
+  Numerics numerics;
+};
+
+/// One problem with a configuration: the key path (e.g. "ring.axial_width_m"), the value
+/// as text and what is accepted.
+struct ConfigIssue {
+  std::string key;
+  std::string value;
+  std::string accepted;
+};
+
+/// Every range stated above plus the cross-field rules: conrod > stroke/2 + |pin offset|;
+/// |pin offset| < 0.1 bore; top-ring z ≤ stroke; |crown offset| < b/2; free gap ≤ 0.1 bore;
+/// exactly one of free gap and tension > 0 unless the elastic pressure is given (then at
+/// most one); profile 0 or 2 … 64 points; 720/crank_step a whole number within 1e-9; tables
+/// with finite, strictly increasing x and as many y as x; maps with strictly increasing
+/// grids and angles × z values; the lubricant, both wear materials and the enums valid;
+/// exactly one of the bore temperature table and map, hot spots only with the table;
+/// distortion orders or a distortion map, not both; numerics.boundary "half-sommerfeld" or
+/// "reynolds"; kTable with a cylinder-pressure table covering 0 … 720°; kMap with a supply
+/// map.
+/// Empty when valid; otherwise one issue per problem, in field order, keyed in struct terms
+/// ("ring.wear.hardness_Pa", "bore.hot_spots[2].angle_rad", "bore.temperature_axial_K.y[3]")
+/// with the value in SI as the struct holds it. Setup-time (allocates).
+[[nodiscard]] std::vector<ConfigIssue> validate(const EngineConfig& c);
+
+}  // namespace ringguard::models
