@@ -20,8 +20,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxCouplingIterations = 40;
-constexpr int kMaxLineSearch = 6;
-constexpr int kMaxStalledIterations = 6;
+constexpr int kMaxLineSearch = 4;
+constexpr int kMaxStalledIterations = 4;
 constexpr double kStiffnessFloor = 1e-3;  // × F_R/h: a lifted-off node's pseudo-stiffness
 
 models::CrankGeometry crank(const models::EngineConfig& c) {
@@ -308,6 +308,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
             h[i] = (*out)[i].h_min_m;
           }
           ++res.section_solves;
+          res.film_evaluations += (*out)[i].iterations;
         }
         sections_s += std::chrono::duration<double>(Clock::now() - tb).count();
       }
@@ -327,6 +328,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         for (int i = 0; i < n; ++i) {
           (void)solvers[i]->solve_film(in[i], hh[i], (*out)[i]);
           ++res.section_solves;
+          res.film_evaluations += (*out)[i].iterations;
           load[i] = (*out)[i].load_hydro_N_per_m + (*out)[i].load_asperity_N_per_m;
           stiff[i] = (*out)[i].stiffness_N_per_m2;
         }

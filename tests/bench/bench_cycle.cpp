@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
                 static_cast<double>(iterations) / r.steps, r.nonconverged_steps);
     std::printf("  section solves        %ld (%.2f us each)\n", r.section_solves,
                 1e6 * r.sections_s / static_cast<double>(r.section_solves));
+    std::printf("  film evaluations      %ld (%.2f per solve, %.2f us each)\n", r.film_evaluations,
+                static_cast<double>(r.film_evaluations) / static_cast<double>(r.section_solves),
+                1e6 * r.sections_s / static_cast<double>(r.film_evaluations));
     std::printf("  min film %.3f um at %.1f deg; friction power %.2f W\n", s.min_film_m * 1e6,
                 s.min_film_crank_deg, s.mean_friction_power_W);
   } catch (const std::exception& e) {

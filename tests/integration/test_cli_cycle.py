@@ -80,7 +80,7 @@ with tempfile.TemporaryDirectory() as tmp:
               "JSON min film = file (converged steps)")
         reg = f["film/regime"][:]
         frac = [float(np.mean(reg == g)) for g in range(1, 6)]
-        check(abs(sum(summary["regime_fraction"].values()) - 1) < 1e-9, "regime shares sum 1")
+        check(abs(sum(summary["regime_fraction"].values()) - 1) < 1e-5, "regime shares sum 1 (JSON has 6 decimals)")
         check(all(abs(a - b) < 1e-6 for a, b in zip(frac, summary["regime_fraction"].values())),
               "regime shares = file")
         res = f["mass_balance/residual_rel"][:]

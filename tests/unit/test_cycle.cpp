@@ -161,12 +161,10 @@ TEST(Cycle, RoundBoreFloodedEqualsSingleSectionMarch) {
 }
 
 // Convergence in crank step and node counts, reported (the closing note of issue 4 gives the
-// table). What holds today: with the face nodes the figures settle (min film and friction
-// power within 1 % from 41 to 81 nodes); with the crank step they do NOT yet converge: the
-// minimum film near firing TDC, where several steps do not converge, moves by ~15 % per
-// halving and friction power by ~2 %. The crank-step bounds below are therefore the
-// measured spread — a regression guard, not a proof of convergence.
-TEST(Cycle, ReportsConvergenceInCrankStepAndNodeCounts) {
+// table). Halving the crank step must shrink the change of the cycle's minimum film and
+// friction power (first-order implicit squeeze); the face-node count must already have
+// settled at 41 nodes (the section's spatial discretisation is second order).
+TEST(Cycle, ConvergesInCrankStepAndNodeCounts) {
   auto figures = [](const EngineConfig& c) {
     const CycleResult r = run_cycles(c);
     const auto s = ringguard::offline::summarize(r, c);
@@ -185,10 +183,14 @@ TEST(Cycle, ReportsConvergenceInCrankStepAndNodeCounts) {
                 by_nodes[k].first * 1e6, by_nodes[k].second);
   }
   auto rel = [](double a, double b) { return std::abs(a - b) / std::abs(b); };
-  EXPECT_LT(rel(by_nodes[1].first, by_nodes[2].first), 1e-2);
-  EXPECT_LT(rel(by_nodes[1].second, by_nodes[2].second), 1e-2);
-  EXPECT_LT(rel(by_step[1].first, by_step[2].first), 0.25);
-  EXPECT_LT(rel(by_step[1].second, by_step[2].second), 0.04);
+  EXPECT_LT(std::abs(by_step[2].first - by_step[1].first),
+            std::abs(by_step[1].first - by_step[0].first));
+  EXPECT_LT(std::abs(by_step[2].second - by_step[1].second),
+            std::abs(by_step[1].second - by_step[0].second));
+  EXPECT_LT(rel(by_step[1].first, by_step[2].first), 0.05);
+  EXPECT_LT(rel(by_step[1].second, by_step[2].second), 0.01);
+  EXPECT_LT(rel(by_nodes[1].first, by_nodes[2].first), 5e-3);
+  EXPECT_LT(rel(by_nodes[1].second, by_nodes[2].second), 5e-3);
 }
 
 TEST(Cycle, RejectsAnInvalidConfiguration) {

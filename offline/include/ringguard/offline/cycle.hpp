@@ -69,7 +69,8 @@ struct CycleResult {
   int nonconverged_steps{0};                 ///< last cycle
   int section_warnings{0};                   ///< section statuses other than converged, last cycle
   double wall_s{0}, sections_s{0}, coupling_s{0};  ///< timings over all cycles run
-  long section_solves{0};                          ///< section evaluations, all cycles
+  long section_solves{0};                          ///< section solves (film or load), all cycles
+  long film_evaluations{0};                        ///< Reynolds + asperity evaluations inside them
 };
 
 /// Runs cycles of the configured engine. Throws std::invalid_argument for a configuration
