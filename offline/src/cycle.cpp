@@ -1,6 +1,7 @@
 #include "ringguard/offline/cycle.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -181,7 +182,8 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
 
   const std::size_t sn_total = static_cast<std::size_t>(steps) * n;
   std::vector<double> h(n, 0.0), h_prev(n, 0.0), h_older(n, 0.0), film_left(n, 0.0);
-  bool have_older = false;
+  int steps_done = 0;  // the predictor needs two finished steps
+  std::array<double, 3> t_prev{}, t_older{};
   double t0 = 0.0, tx = 0.0, ty = 0.0;
   bool have_state = false;
 
@@ -288,10 +290,14 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
       sections_s += std::chrono::duration<double>(Clock::now() - t_sec0).count();
       for (int i = 0; i < n; ++i) in[i].previous_h_min_m = h_prev[i];
       // Predictor: linear extrapolation of the last two steps' films (at most ×½ … ×2).
-      if (have_older) {
+      if (steps_done >= 2) {
         for (int i = 0; i < n; ++i) {
           h[i] = std::clamp(2.0 * h_prev[i] - h_older[i], 0.5 * h_prev[i], 2.0 * h_prev[i]);
         }
+        // … and the ring's rigid motion with it, so that the predicted state is consistent.
+        t0 = 2.0 * t_prev[0] - t_older[0];
+        tx = 2.0 * t_prev[1] - t_older[1];
+        ty = 2.0 * t_prev[2] - t_older[2];
       }
       // Branch choice at σ. By PHYSICS.md's flow factors a film at h ≤ σ carries no
       // hydrodynamic load, so the section's load jumps up at σ and a node resting on its
@@ -414,7 +420,10 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
           for (int i = 0; i < n; ++i) h_try[i] = h[i] + alpha * step[i];
           const double m_try = residual(h_try, t0 + alpha * step[n], tx + alpha * step[n + 1],
                                         ty + alpha * step[n + 2], r_try);
-          if (m_try < (1.0 - 1e-4 * alpha) * merit || ls == kMaxLineSearch - 1) {
+          // Sufficient decrease, or — on the load plateau of detached sections, where the
+          // merit cannot fall until the film re-attaches — no increase at the full step.
+          if (m_try < (1.0 - 1e-4 * alpha) * merit || (ls == 0 && m_try <= merit) ||
+              ls == kMaxLineSearch - 1) {
             h = h_try;
             t0 += alpha * step[n];
             tx += alpha * step[n + 1];
@@ -464,7 +473,9 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         wear_ring[i] += r.ring_wear_rate_m2_per_s * dt / b;
       }
       h_older = h_prev;
-      have_older = true;
+      t_older = t_prev;
+      t_prev = {t0, tx, ty};
+      ++steps_done;
       h_prev = h;
 
       // Evaporation of the exposed film.

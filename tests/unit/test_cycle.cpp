@@ -161,12 +161,17 @@ TEST(Cycle, RoundBoreFloodedEqualsSingleSectionMarch) {
 }
 
 // Convergence in crank step and node counts, reported (the closing note of issue 4 gives the
-// table). Halving the crank step must shrink the change of the cycle's minimum film and
-// friction power (first-order implicit squeeze); the face-node count must already have
-// settled at 41 nodes (the section's spatial discretisation is second order).
+// table), fully flooded. Halving the crank step must shrink the change of the cycle's minimum film
+// and friction power (first-order implicit squeeze); the face-node count must already have settled
+// at 41 nodes (the section's spatial discretisation is second order).
 TEST(Cycle, ConvergesInCrankStepAndNodeCounts) {
-  auto figures = [](const EngineConfig& c) {
+  auto figures = [](EngineConfig c) {
+    // Fully flooded: no section reaches the detachment limit (see the closing note), so
+    // every step converges and the study measures discretisation alone.
+    c.operating.supply = ringguard::models::SupplyMode::kFlooded;
     const CycleResult r = run_cycles(c);
+    EXPECT_EQ(r.nonconverged_steps, 0)
+        << c.numerics.crank_step_deg << " deg, " << c.numerics.nodes_across << " face nodes";
     const auto s = ringguard::offline::summarize(r, c);
     return std::pair{s.min_film_m, s.mean_friction_power_W};
   };
