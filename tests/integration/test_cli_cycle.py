@@ -103,6 +103,10 @@ with tempfile.TemporaryDirectory() as tmp:
     check("bad.toml:" in p.stderr and "nodes_across" in p.stderr and "3" in p.stderr,
           "bad config message: %s" % p.stderr.strip())
     check(not os.path.exists(os.path.join(tmp, "bad.h5")), "no output for a bad config")
+    # A config that does not exist: exit 2 (as for every bad option).
+    p = subprocess.run([RG, "cycle", "-c", os.path.join(tmp, "none.toml"), "-o", out],
+                       capture_output=True, text=True)
+    check(p.returncode == 2 and "none.toml" in p.stderr, "missing config: %d %s" % (p.returncode, p.stderr))
     # Unwritable output: exit 3 before any solving.
     p = subprocess.run([RG, "cycle", "-c", cfg, "-o", os.path.join(tmp, "no/such/dir/r.h5")],
                        capture_output=True, text=True)

@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message; every command documents exit code 2 for bad options.
+    return app.exit(e) == 0 ? 0 : 2;
   }
   return exit_code;
 }
