@@ -77,6 +77,7 @@ void reset(SectionResult& out) noexcept {
   out.iterations = 0;
   out.starved = false;
   out.h_b_m = std::numeric_limits<double>::quiet_NaN();
+  out.detachment_capacity_N_per_m = std::numeric_limits<double>::quiet_NaN();
   out.n = 0;
 }
 }  // namespace
@@ -512,6 +513,38 @@ bool RingSectionSolver::evaluate(const SectionInputs& in, double h_min_m, double
 // squeeze or the edge pressures add flow. A zero then exists exactly when min r ≤ 0: the
 // search samples r from the leading edge, brackets the first sign change, and when no sample
 // reaches the supply it locates the minimum of r before declaring that no film attaches.
+// The film h ∈ (lo, hi) at which the flooded inlet flux equals the supply U·h̄ (m), by
+// Illinois regula falsi on flooded evaluations to 1e-10 relative; NaN when the flux does not
+// change sign over the bracket or the search does not settle in 40 evaluations.
+double RingSectionSolver::flooded_threshold(double lo, double hi, FilmEvaluation& e) noexcept {
+  eval(lo, 0.0, e);
+  double ga = e.inlet_flux_m2_per_s - supply_flux_;
+  eval(hi, 0.0, e);
+  double gb = e.inlet_flux_m2_per_s - supply_flux_;
+  if (!(ga <= 0.0 && gb > 0.0)) return kNaN;
+  double a = lo, b = hi;
+  int side = 0;
+  for (int it = 0; it < 40; ++it) {
+    const double c = (a * gb - b * ga) / (gb - ga);
+    if (!(c > a && c < b) || b - a <= 1e-10 * b) return 0.5 * (a + b);
+    eval(c, 0.0, e);
+    const double gc = e.inlet_flux_m2_per_s - supply_flux_;
+    if (gc <= 0.0) {
+      a = c;
+      ga = gc;
+      if (side == -1) gb *= 0.5;
+      side = -1;
+    } else {
+      b = c;
+      gb = gc;
+      if (side == 1) ga *= 0.5;
+      side = 1;
+    }
+    if (b - a <= 1e-10 * b) return 0.5 * (a + b);
+  }
+  return kNaN;
+}
+
 double RingSectionSolver::starved_attachment(double h, FilmEvaluation& e, double& dx1_dh) noexcept {
   dx1_dh = 0.0;
   const double q_bar = supply_flux_;
@@ -780,11 +813,14 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
     bool converged, no_equilibrium;
     bool detachment{false};
     double hydro_scale{1.0};
+    double capacity{kNaN};  // at a detachment limit: the load of the attached film there
   };
   auto newton = [&](double h, double lo, double hi) noexcept -> Outcome {
     double x1 = 0.0;
     double best_h = h, best_r = kInf, best_x1 = 0.0;
     double lo_x1 = 0.0, lo_hydro = 0.0, lo_asp = 0.0, lo_r = kInf, hi_r = -kInf;
+    double hi_x1 = 0.0;
+    bool tried_threshold = false;
     for (int it = 0; it < in.max_iterations; ++it) {
       double df = 0.0;
       const double f = value(h, df, x1);
@@ -806,12 +842,41 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
       } else if (h <= hi) {
         hi = h;
         hi_r = r;
+        hi_x1 = x1;
+      }
+      // A flooded film just thinner, a detached one just thicker: the detachment limit of
+      // approach squeeze usually sits exactly at the flooded→starved threshold, where the
+      // flooded inlet flux reaches the supply. That threshold is a smooth root (regula falsi
+      // on flooded evaluations, ~6 instead of ~30 starved bisections); it is taken only if
+      // the film is attached just below it and detached just above it.
+      if (starved_mode && !tried_threshold && lo > 0.0 && std::isfinite(hi) && lo_x1 == 0.0 &&
+          hi_x1 >= b_ * (1.0 - 1e-9) && lo_r > tol && hi_r < -tol) {
+        tried_threshold = true;
+        const double h_t = flooded_threshold(lo, hi, e);
+        if (std::isfinite(h_t)) {
+          double dxa = 0.0;
+          const double x_above = starved_attachment(h_t * (1.0 + 2e-9), e, dxa);
+          if (x_above >= b_ * (1.0 - 1e-9)) {
+            const double h_below = h_t * (1.0 - 2e-9);
+            eval(h_below, 0.0, e);
+            if (e.load_hydro_N_per_m > 0.0 &&
+                e.load_hydro_N_per_m + e.load_asperity_N_per_m > f_r + tol) {
+              return {h_below,
+                      0.0,
+                      false,
+                      false,
+                      true,
+                      (f_r - e.load_asperity_N_per_m) / e.load_hydro_N_per_m,
+                      e.load_hydro_N_per_m + e.load_asperity_N_per_m};
+            }
+          }
+        }
       }
       if (hi <= lo * (1.0 + 1e-9)) {
         // A jump, not a root: the load falls across the bracket by much more than the
         // tolerance. In the starved case that is the film-detachment limit.
         if (starved_mode && lo_hydro > 0.0 && lo_r > tol && hi_r < -tol) {
-          return {lo, lo_x1, false, false, true, (f_r - lo_asp) / lo_hydro};
+          return {lo, lo_x1, false, false, true, (f_r - lo_asp) / lo_hydro, lo_hydro + lo_asp};
         }
         return {h, x1, false, false};
       }
@@ -1011,6 +1076,7 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
     }
   }
   out.h_b_m = starved_mode ? h_b : kNaN;
+  out.detachment_capacity_N_per_m = result.detachment ? result.capacity : kNaN;
   out.iterations = evaluations_;
   const double total = out.load_hydro_N_per_m + out.load_asperity_N_per_m;
   out.residual_rel = (total - f_r) / f_r;

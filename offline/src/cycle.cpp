@@ -22,7 +22,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kMaxCouplingIterations = 40;
 constexpr int kMaxLineSearch = 4;
-constexpr int kMaxStalledIterations = 4;
+constexpr int kMaxStalledIterations = 2;
+constexpr double kInfMerit = 1e300;
 constexpr double kStiffnessFloor = 1e-3;  // × F_R/h: a lifted-off node's pseudo-stiffness
 
 models::CrankGeometry crank(const models::EngineConfig& c) {
@@ -435,6 +436,131 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         }
       }
       if (!converged && merit <= 1.0) converged = true;
+
+      // Fallback in load space. Where a section's load jumps — the film-detachment limit of
+      // a starved film under approach squeeze (ring_section.hpp, kDetachmentLimit) — F(h)
+      // has no root near the jump and the film Newton above stalls. Its inverse, the film
+      // h(W) that carries a load W (solve_load), is continuous there: it stays at the limit
+      // while W sweeps the jump (dh/dW = 0). So the same balances are solved for the nodal
+      // loads W with h = h(W):  h(W) − d + C (F_R − W) + t₀ + t_x cos φ + t_y sin φ = 0,
+      // Σ (F_R − W)·{1, cos φ, sin φ} = 0, Jacobian diag(dh/dW) − C and the translations.
+      if (!converged) {
+        const auto tl = Clock::now();
+        std::vector<double> w_load(n), w_try(n), dhdw(n), hh(n);
+        for (int i = 0; i < n; ++i) w_load[i] = std::max(load[i], 0.05 * f_r);
+        double fallback_sections_s = 0.0;
+        auto residual_w = [&](const std::vector<double>& ww, double a0, double ac, double as,
+                              Eigen::VectorXd& r) {
+          const auto tw = Clock::now();
+          for (int i = 0; i < n; ++i) {
+            net[i] = f_r - ww[i];
+            // At a detachment limit every load between the asperities' and the attached
+            // film's capacity has the same film: no new solve while W stays inside.
+            const auto& o = (*out)[i];
+            if (o.status == models::SectionStatus::kDetachmentLimit &&
+                ww[i] > o.load_asperity_N_per_m && ww[i] < o.detachment_capacity_N_per_m) {
+              hh[i] = o.h_min_m;
+              dhdw[i] = 0.0;
+              continue;
+            }
+            in[i].applied_load_N_per_m = ww[i];
+            const auto st = solvers[i]->solve_load(in[i], (*out)[i]);
+            ++res.section_solves;
+            res.film_evaluations += (*out)[i].iterations;
+            hh[i] = (*out)[i].h_min_m;
+            const double k = (*out)[i].stiffness_N_per_m2;
+            dhdw[i] = st == models::SectionStatus::kDetachmentLimit || !(k > 0.0) ? 0.0 : -1.0 / k;
+            in[i].applied_load_N_per_m = f_r;
+          }
+          fallback_sections_s += std::chrono::duration<double>(Clock::now() - tw).count();
+          const Eigen::VectorXd cnet = cmat * net;
+          double e0 = 0.0, ec = 0.0, es = 0.0, gap = 0.0;
+          for (int i = 0; i < n; ++i) {
+            e0 += net[i] / n;
+            ec += 2.0 * net[i] * cs[i] / n;
+            es += 2.0 * net[i] * sn[i] / n;
+          }
+          for (int i = 0; i < n; ++i) {
+            r[i] = hh[i] - d[i] + cnet[i] + a0 + ac * cs[i] + as * sn[i];
+            gap = std::max(gap, std::isfinite(r[i]) ? std::abs(r[i]) / hh[i] : kInfMerit);
+          }
+          r[n] = e0;
+          r[n + 1] = ec;
+          r[n + 2] = es;
+          const double balance = std::max({std::abs(e0), std::abs(ec), std::abs(es)}) / load_scale;
+          return std::max(gap / num.coupling_tolerance, balance / num.tolerance);
+        };
+        // t from the current films: the mean, cos and sin content of h − d + C·net.
+        double merit_w = residual_w(w_load, t0, tx, ty, rhs);
+        for (int it = 0; it < kMaxCouplingIterations && merit_w > 1.0; ++it, ++iterations) {
+          // Unknowns (W, t), rows: gap (m) and the three balances scaled to metres by the
+          // mean compliance of the films.
+          double c_mean = 0.0;
+          for (int i = 0; i < n; ++i) c_mean += std::abs(dhdw[i]) / n;
+          const double wscale = c_mean > 0.0 ? c_mean : 1.0 / std::max(f_r, 1.0) * 1e-6;
+          for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) jac(i, j) = -cmat(i, j);
+            jac(i, i) += dhdw[i];
+            jac(i, n) = 1.0;
+            jac(i, n + 1) = cs[i];
+            jac(i, n + 2) = sn[i];
+          }
+          for (int j = 0; j < n; ++j) {
+            jac(n, j) = -wscale / n;
+            jac(n + 1, j) = -wscale * 2.0 * cs[j] / n;
+            jac(n + 2, j) = -wscale * 2.0 * sn[j] / n;
+          }
+          for (int r = n; r < n + 3; ++r) {
+            for (int c = n; c < n + 3; ++c) jac(r, c) = 0.0;
+          }
+          Eigen::VectorXd scaled = -rhs;
+          for (int r = n; r < n + 3; ++r) scaled[r] *= wscale;
+          const Eigen::VectorXd step = jac.partialPivLu().solve(scaled);
+          if (!step.allFinite()) break;
+          double alpha = 1.0;
+          for (int i = 0; i < n; ++i) {  // loads stay positive, at most ×10 per step
+            if (step[i] < -0.9 * w_load[i]) alpha = std::min(alpha, 0.9 * w_load[i] / -step[i]);
+            if (step[i] > 9.0 * w_load[i]) alpha = std::min(alpha, 9.0 * w_load[i] / step[i]);
+          }
+          bool moved = false;
+          for (int ls = 0; ls < kMaxLineSearch; ++ls, alpha *= 0.5) {
+            for (int i = 0; i < n; ++i) w_try[i] = w_load[i] + alpha * step[i];
+            const double m_try = residual_w(w_try, t0 + alpha * step[n], tx + alpha * step[n + 1],
+                                            ty + alpha * step[n + 2], r_try);
+            if (m_try < merit_w || ls == kMaxLineSearch - 1) {
+              moved = m_try < merit_w;
+              w_load = w_try;
+              t0 += alpha * step[n];
+              tx += alpha * step[n + 1];
+              ty += alpha * step[n + 2];
+              rhs = r_try;
+              merit_w = m_try;
+              break;
+            }
+          }
+          if (!moved) break;
+        }
+        if (merit_w <= 1.0) {
+          converged = true;
+          h = hh;
+          for (int i = 0; i < n; ++i) {  // outputs of cached limit nodes at their final load
+            load[i] = w_load[i];
+            const double carried = (*out)[i].load_hydro_N_per_m + (*out)[i].load_asperity_N_per_m;
+            if (std::abs(carried - w_load[i]) > num.tolerance * load_scale) {
+              in[i].applied_load_N_per_m = w_load[i];
+              (void)solvers[i]->solve_load(in[i], (*out)[i]);
+              ++res.section_solves;
+              res.film_evaluations += (*out)[i].iterations;
+              in[i].applied_load_N_per_m = f_r;
+            }
+          }
+        } else {  // leave the film state as the load solve left it: the better of the two
+          h = hh;
+        }
+        const double fallback_s = std::chrono::duration<double>(Clock::now() - tl).count();
+        sections_s += fallback_sections_s;
+        coupling_s += fallback_s - fallback_sections_s;
+      }
       if (!converged) ++res.nonconverged_steps;
 
       res.crank_deg[s] = theta;

@@ -771,3 +771,34 @@ TEST(RingSection, SolveAllocatesNothing) {
 }
 
 }  // namespace
+
+// Approach squeeze on a thin supply (a top ring running into TDC on 0.43 µm of oil): the
+// load jumps from the flooded film's to none at the flooded→starved threshold. The load
+// solve must report that limit where it is — attached and carrying more than F_R just
+// thinner, detached just thicker — with the attached film's capacity.
+TEST(RingSection, DetachmentLimitSitsAtTheJumpWithItsCapacity) {
+  SectionInputs in;
+  in.profile = FaceProfile::barrel(1.2e-3, 6e-6);
+  in.contact = {2e-7, 0.04, 1e-3, composite_modulus_Pa(210e9, 0.3, 345e9, 0.27)};
+  in.boundary_friction_coefficient = 0.1;
+  in.nodes = 41;
+  in.ring_velocity_m_per_s = -2.447818353129914;
+  in.viscosity_Pa_s = 0.01879811302932588;
+  in.applied_load_N_per_m = 219.7802197802198;
+  in.supplied_film_m = 4.2528585414354674e-07;
+  in.squeeze = SqueezeMode::kImplicit;
+  in.previous_h_min_m = 1.4955805140850101e-06;
+  in.time_step_s = 0.00022222222222222223;
+  RingSectionSolver solver;
+  SectionResult r, below, above;
+  ASSERT_EQ(solver.solve_load(in, r), SectionStatus::kDetachmentLimit);
+  EXPECT_CLOSE(r.load_hydro_N_per_m + r.load_asperity_N_per_m, in.applied_load_N_per_m,
+               ringguard::test::rel(1e-6));
+  ASSERT_EQ(solver.solve_film(in, r.h_min_m * (1.0 - 1e-7), below), SectionStatus::kConverged);
+  ASSERT_EQ(solver.solve_film(in, r.h_min_m * (1.0 + 1e-7), above), SectionStatus::kConverged);
+  EXPECT_GT(below.load_hydro_N_per_m + below.load_asperity_N_per_m, 2.0 * in.applied_load_N_per_m);
+  EXPECT_LT(above.load_hydro_N_per_m + above.load_asperity_N_per_m, 1e-3 * in.applied_load_N_per_m);
+  EXPECT_CLOSE(r.detachment_capacity_N_per_m,
+               below.load_hydro_N_per_m + below.load_asperity_N_per_m, ringguard::test::rel(1e-3));
+  EXPECT_LT(r.iterations, 120);  // the threshold search, not ~30 starved bisections
+}

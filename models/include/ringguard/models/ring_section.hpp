@@ -136,27 +136,30 @@ struct SectionInputs {
 struct SectionResult {
   SectionStatus status{SectionStatus::kInvalidInput};
   Regime regime{Regime::kFullyFloodedHydrodynamic};
-  int iterations{0};                      ///< evaluations of the film used (all loops)
-  double h_min_m{0.0};                    ///< minimum clearance (m)
-  double h0_m{0.0};                       ///< film where dp/dx = 0 (pressure peak); with no
-                                          ///< interior peak 2·q(x₁)/U (eq. 20); 0 when U = 0
-  double h_b_m{0.0};                      ///< clearance at which asperities alone carry F_R (m);
-                                          ///< computed when starved, else NaN (critical_film_m)
-  double x1_over_b{0.0};                  ///< attachment point from the leading edge / b
-  bool starved{false};                    ///< supplied film limited the section (x₁ > 0)
-  double load_hydro_N_per_m{0.0};         ///< F_h (N/m)
-  double load_asperity_N_per_m{0.0};      ///< F_a (N/m)
-  double residual_rel{0.0};               ///< (F_h + F_a − F_R)/F_R at the result
-  double stiffness_N_per_m2{0.0};         ///< −d(F_h + F_a)/dh_min (N/m per m), ≥ 0
-  double friction_viscous_N_per_m{0.0};   ///< film shear on the ring (N/m), opposing sliding
-  double friction_boundary_N_per_m{0.0};  ///< μ_b·F_a (N/m)
-  double friction_N_per_m{0.0};           ///< total friction, opposing the ring's motion (N/m)
-  double friction_power_W_per_m{0.0};     ///< friction·U (W/m)
-  double inlet_flux_m2_per_s{0.0};        ///< oil flux entering the film at x₁ (m²/s)
-  double film_left_m{0.0};                ///< oil left on the bore behind the ring, q_out/U (m)
-  double ring_wear_rate_m2_per_s{0.0};    ///< Archard worn volume per unit circumference (m²/s)
-  double bore_wear_rate_m2_per_s{0.0};    ///< same for the bore
-  int n{0};                               ///< nodes of the attached-film arrays below
+  int iterations{0};                        ///< evaluations of the film used (all loops)
+  double h_min_m{0.0};                      ///< minimum clearance (m)
+  double h0_m{0.0};                         ///< film where dp/dx = 0 (pressure peak); with no
+                                            ///< interior peak 2·q(x₁)/U (eq. 20); 0 when U = 0
+  double h_b_m{0.0};                        ///< clearance at which asperities alone carry F_R (m);
+                                            ///< computed when starved, else NaN (critical_film_m)
+  double x1_over_b{0.0};                    ///< attachment point from the leading edge / b
+  bool starved{false};                      ///< supplied film limited the section (x₁ > 0)
+  double load_hydro_N_per_m{0.0};           ///< F_h (N/m)
+  double load_asperity_N_per_m{0.0};        ///< F_a (N/m)
+  double residual_rel{0.0};                 ///< (F_h + F_a − F_R)/F_R at the result
+  double stiffness_N_per_m2{0.0};           ///< −d(F_h + F_a)/dh_min (N/m per m), ≥ 0
+  double detachment_capacity_N_per_m{0.0};  ///< kDetachmentLimit only (else NaN): the load
+                                            ///< the attached film carries at the limit; every
+                                            ///< F_R between F_a and it has the same film
+  double friction_viscous_N_per_m{0.0};     ///< film shear on the ring (N/m), opposing sliding
+  double friction_boundary_N_per_m{0.0};    ///< μ_b·F_a (N/m)
+  double friction_N_per_m{0.0};             ///< total friction, opposing the ring's motion (N/m)
+  double friction_power_W_per_m{0.0};       ///< friction·U (W/m)
+  double inlet_flux_m2_per_s{0.0};          ///< oil flux entering the film at x₁ (m²/s)
+  double film_left_m{0.0};                  ///< oil left on the bore behind the ring, q_out/U (m)
+  double ring_wear_rate_m2_per_s{0.0};      ///< Archard worn volume per unit circumference (m²/s)
+  double bore_wear_rate_m2_per_s{0.0};      ///< same for the bore
+  int n{0};                                 ///< nodes of the attached-film arrays below
   std::array<double, kMaxSectionNodes> x_m{};          ///< face coordinate from the top edge
   std::array<double, kMaxSectionNodes> film_m{};       ///< clearance h at x (m)
   std::array<double, kMaxSectionNodes> pressure_Pa{};  ///< hydrodynamic gauge pressure (Pa)
@@ -205,6 +208,7 @@ class RingSectionSolver {
   double asperity(double h, double& d_dh) const noexcept;
   double solve_h_b(double f_r) const noexcept;
   double starved_attachment(double h, FilmEvaluation& e, double& dx1_dh) noexcept;
+  double flooded_threshold(double lo, double hi, FilmEvaluation& e) noexcept;
   void finish(double h, double x1, SectionResult& out, double hydro_scale = 1.0) noexcept;
 
   // Problem constants for the current call.
