@@ -446,6 +446,10 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
       // Σ (F_R − W)·{1, cos φ, sin φ} = 0, Jacobian diag(dh/dW) − C and the translations.
       if (!converged) {
         const auto tl = Clock::now();
+        // The film Newton's last state stands if the fallback does not converge either.
+        const std::vector<double> h_film = h;
+        const std::vector<models::SectionResult> out_film = *out;
+        const double t_film[3] = {t0, tx, ty};
         std::vector<double> w_load(n), w_try(n), dhdw(n), hh(n);
         for (int i = 0; i < n; ++i) w_load[i] = std::max(load[i], 0.05 * f_r);
         double fallback_sections_s = 0.0;
@@ -554,8 +558,12 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
               in[i].applied_load_N_per_m = f_r;
             }
           }
-        } else {  // leave the film state as the load solve left it: the better of the two
-          h = hh;
+        } else {
+          h = h_film;
+          *out = out_film;
+          t0 = t_film[0];
+          tx = t_film[1];
+          ty = t_film[2];
         }
         const double fallback_s = std::chrono::duration<double>(Clock::now() - tl).count();
         sections_s += fallback_sections_s;
