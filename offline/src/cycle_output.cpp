@@ -36,6 +36,13 @@ CycleSummary summarize(const CycleResult& r, const models::EngineConfig& cfg) {
   s.min_film_m = best;
   s.min_film_crank_deg = r.crank_deg[q / n];
   s.min_film_phi_deg = 360.0 * static_cast<double>(q % n) / n;
+  {
+    const std::size_t row = q / static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+    const auto [lo, hi] =
+        std::minmax_element(r.h_min_m.begin() + static_cast<std::ptrdiff_t>(row),
+                            r.h_min_m.begin() + static_cast<std::ptrdiff_t>(row) + n);
+    s.min_film_uniform = *hi - *lo <= 1e-6 * *lo;
+  }
   const double arc = kTwoPi * 0.5 * cfg.geometry.bore_m / n;
   double sum = 0.0;
   for (int k = 0; k < steps; ++k) {
@@ -89,6 +96,7 @@ void write_cycle_h5(const std::string& path, const CycleResult& r, const models:
   w.attribute("/", "min_film_m", s.min_film_m);
   w.attribute("/", "min_film_crank_deg", s.min_film_crank_deg);
   w.attribute("/", "min_film_phi_deg", s.min_film_phi_deg);
+  w.attribute("/", "min_film_uniform", s.min_film_uniform ? 1.0 : 0.0);
   w.attribute("/", "mean_friction_power_W", s.mean_friction_power_W);
 
   const std::vector<double> speed(r.steps, cfg.operating.speed_rpm);

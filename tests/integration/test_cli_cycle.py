@@ -74,6 +74,8 @@ with tempfile.TemporaryDirectory() as tmp:
         check(np.all(np.isfinite(h)) and np.all(h > 0), "films finite and positive")
         spread = np.max((h.max(1) - h.min(1)) / h.mean(1))
         check(spread < 1e-7, "round bore: nodes identical (spread %.1e)" % spread)
+        check(summary["min_film_uniform"] is True and f.attrs["min_film_uniform"] == 1.0,
+              "round bore: the minimum film is reported as uniform round the ring")
         conv = f["step/converged"][:] != 0
         hc = h[conv] if conv.any() else h
         check(abs(hc.min() - summary["min_film_m"]) <= 1e-6 * hc.min(),

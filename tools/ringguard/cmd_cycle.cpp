@@ -127,7 +127,8 @@ int run_cycle(const CycleOptions& o) {
         " \"nodes_around\": %d, \"steps\": %d, \"crank_step_deg\": %.6g,\n"
         " \"cycles_run\": %d, \"repeated\": %s, \"repeat_error\": %.6g,\n"
         " \"nonconverged_steps\": %d, \"section_warnings\": %d,\n"
-        " \"min_film_m\": %.6e, \"min_film_crank_deg\": %.3f, \"min_film_phi_deg\": %.3f,\n"
+        " \"min_film_m\": %.6e, \"min_film_crank_deg\": %.3f, \"min_film_phi_deg\": %.3f, "
+        "\"min_film_uniform\": %s,\n"
         " \"mean_friction_power_W\": %.6g, \"peak_friction_power_W\": %.6g,\n"
         " \"regime_fraction\": %s,\n"
         " \"bore_wear_max_m_per_cycle\": %.6e, \"bore_wear_volume_m3_per_cycle\": %.6e,\n"
@@ -139,18 +140,23 @@ int run_cycle(const CycleOptions& o) {
         o.config.c_str(), hash.c_str(), o.output.c_str(), r.nodes, r.steps, r.crank_step_deg,
         r.cycles_run, r.repeated ? "true" : "false", r.repeat_error, r.nonconverged_steps,
         r.section_warnings, s.min_film_m, s.min_film_crank_deg, s.min_film_phi_deg,
-        s.mean_friction_power_W, s.peak_friction_power_W, regime_json(s).c_str(), s.bore_wear_max_m,
-        s.bore_wear_volume_m3, s.ring_wear_max_m, mb.deposited_m3, mb.evaporated_m3,
-        mb.picked_up_m3, mb.stored_change_m3, mb.residual_rel, r.elastic_pressure_Pa, r.wall_s,
-        r.sections_s, r.coupling_s);
+        s.min_film_uniform ? "true" : "false", s.mean_friction_power_W, s.peak_friction_power_W,
+        regime_json(s).c_str(), s.bore_wear_max_m, s.bore_wear_volume_m3, s.ring_wear_max_m,
+        mb.deposited_m3, mb.evaporated_m3, mb.picked_up_m3, mb.stored_change_m3, mb.residual_rel,
+        r.elastic_pressure_Pa, r.wall_s, r.sections_s, r.coupling_s);
   } else {
     std::printf("%s (%s): %d ring nodes x %d face nodes, %d steps of %.3g deg\n", cfg.name.c_str(),
                 hash.c_str(), r.nodes, cfg.numerics.nodes_across, r.steps, r.crank_step_deg);
     std::printf("  cycles run        %d, film history %s (change %.2e, tolerance %.1e)\n",
                 r.cycles_run, r.repeated ? "repeats" : "DID NOT repeat", r.repeat_error,
                 cfg.numerics.repeat_tolerance);
-    std::printf("  minimum film      %.3f um at %.1f deg CA, ring node %.1f deg\n",
-                s.min_film_m * 1e6, s.min_film_crank_deg, s.min_film_phi_deg);
+    if (s.min_film_uniform) {
+      std::printf("  minimum film      %.3f um at %.1f deg CA, the same all round the ring\n",
+                  s.min_film_m * 1e6, s.min_film_crank_deg);
+    } else {
+      std::printf("  minimum film      %.3f um at %.1f deg CA, ring node %.1f deg\n",
+                  s.min_film_m * 1e6, s.min_film_crank_deg, s.min_film_phi_deg);
+    }
     std::printf("  friction power    mean %.2f W, peak %.2f W\n", s.mean_friction_power_W,
                 s.peak_friction_power_W);
     std::printf(

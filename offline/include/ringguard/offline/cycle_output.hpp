@@ -34,6 +34,8 @@ struct CycleSummary {
                                     ///< cycle; over all steps when none converged)
   double min_film_crank_deg{0};     ///< where: crank angle …
   double min_film_phi_deg{0};       ///< … and ring node angle from the thrust side
+  bool min_film_uniform{false};     ///< the film at that step is the same round the ring
+                                    ///< (spread ≤ 1e-6 relative): the angle means nothing
   double mean_friction_power_W{0};  ///< cycle mean of Σ_i |F_f,i · v| · 2πR/N (whole ring)
   double peak_friction_power_W{0};
   std::array<double, 5> regime_fraction{};  ///< share of step × node samples in regimes 1–5
