@@ -769,6 +769,8 @@ SectionStatus RingSectionSolver::solve_film(const SectionInputs& in, double h_mi
   }
   FilmEvaluation e;
   double dx1 = 0.0;
+  // Flooded: x₁ = 0 is fixed, so the x₁ tangents (one more tridiagonal solve) are not needed.
+  want_x1_ = std::isfinite(supply_flux_);
   const double x1 = std::isfinite(supply_flux_) ? starved_attachment(h_min_m, e, dx1) : 0.0;
   finish(h_min_m, x1, out);
   // With a moving attachment point the film's stiffness includes ∂F_h/∂x₁ · dx₁/dh.
