@@ -925,13 +925,23 @@ SectionStatus RingSectionSolver::solve_load(const SectionInputs& in, SectionResu
   {
     // Just above σ the film carries its most; if even that plus the asperities cannot take
     // F_R, the balance lies below σ, where asperities alone carry the load: h = h_b.
+    // A sliding flooded film's load grows without bound as h → σ⁺ (φx → 0), so with U > 0
+    // the check is needed only when the Newton above σ finds no root.
     double d = 0.0, x = 0.0;
-    const double f_sigma = sigma_ > 0.0 ? value(sigma_ * (1.0 + 1e-6), d, x) : kInf;
-    if (f_sigma < f_r) {
-      const double hb = solve_h_b(f_r);
-      ff = std::isfinite(hb) ? Outcome{hb, 0.0, true, false} : Outcome{sigma_, 0.0, false, true};
-    } else {
-      ff = newton(guess, lo0 > 0.0 ? lo0 * (1.0 + 1e-6) : 0.0, kInf);
+    const double lo_film = lo0 > 0.0 ? lo0 * (1.0 + 1e-6) : 0.0;
+    bool checked = false;
+    if (u_ > 0.0) {
+      ff = newton(guess, lo_film, kInf);
+      checked = ff.converged || ff.no_equilibrium;
+    }
+    if (!checked) {
+      const double f_sigma = sigma_ > 0.0 ? value(sigma_ * (1.0 + 1e-6), d, x) : kInf;
+      if (f_sigma < f_r) {
+        const double hb = solve_h_b(f_r);
+        ff = std::isfinite(hb) ? Outcome{hb, 0.0, true, false} : Outcome{sigma_, 0.0, false, true};
+      } else if (!(u_ > 0.0)) {
+        ff = newton(guess, lo_film, kInf);
+      }
     }
   }
   want_x1_ = true;
