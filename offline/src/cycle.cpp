@@ -451,7 +451,9 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         const std::vector<models::SectionResult> out_film = *out;
         const double t_film[3] = {t0, tx, ty};
         std::vector<double> w_load(n), w_try(n), dhdw(n), hh(n);
-        for (int i = 0; i < n; ++i) w_load[i] = std::max(load[i], 0.05 * f_r);
+        // Start from the uniform load F_R: it meets the three balances exactly and is the
+        // answer of a round bore; the stalled films' loads can be far off (0 or huge).
+        std::fill(w_load.begin(), w_load.end(), f_r);
         double fallback_sections_s = 0.0;
         auto residual_w = [&](const std::vector<double>& ww, double a0, double ac, double as,
                               Eigen::VectorXd& r) {

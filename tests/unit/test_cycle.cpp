@@ -57,6 +57,15 @@ TEST(Cycle, RoundBoreGivesIdenticalNodes) {
   }
   std::printf("round bore: largest node-to-node film difference %.2e (relative)\n", worst);
   EXPECT_LT(worst, 1e-7);
+  // Near the dead centres the starved sections reach their detachment limit, where the film
+  // Newton stalls; the load-space fallback must converge those steps too.
+  EXPECT_EQ(r.nonconverged_steps, 0);
+  int at_limit = 0;
+  for (const std::uint8_t st : r.status) {
+    at_limit += st == static_cast<std::uint8_t>(ringguard::models::SectionStatus::kDetachmentLimit);
+  }
+  std::printf("round bore: %d node-steps at the detachment limit\n", at_limit);
+  EXPECT_GT(at_limit, 0);  // the case does exercise the limit
 }
 
 TEST(Cycle, OrderThreeDistortionGivesThreeFoldResponse) {
