@@ -184,6 +184,8 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
   const std::size_t sn_total = static_cast<std::size_t>(steps) * n;
   std::vector<double> h(n, 0.0), h_prev(n, 0.0), h_older(n, 0.0), film_left(n, 0.0);
   int steps_done = 0;  // the predictor needs two finished steps
+  std::vector<std::uint8_t> barrier(n, 0), barrier_known(n, 0);  // σ barrier, per step
+  models::SectionResult scratch;
   std::array<double, 3> t_prev{}, t_older{};
   double t0 = 0.0, tx = 0.0, ty = 0.0;
   bool have_state = false;
@@ -365,6 +367,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
       Eigen::VectorXd r_try(n + 3);
       double best = merit;
       int stalled = 0;
+      std::fill(barrier_known.begin(), barrier_known.end(), 0);
       for (; iterations < kMaxCouplingIterations; ++iterations) {
         if (merit <= 1.0) {
           converged = true;
@@ -410,11 +413,21 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         for (int i = 0; i < n; ++i) {  // a film at most halves or doubles per step
           if (step[i] < -0.5 * h[i]) alpha = std::min(alpha, 0.5 * h[i] / -step[i]);
           if (step[i] > h[i]) alpha = std::min(alpha, h[i] / step[i]);
-          // A flooded film's load grows without bound as h → σ⁺ (φx → 0) and drops to the
-          // asperities' below σ: σ is a barrier it must not jump (at most half the way).
-          // Starved nodes may cross: their capacity at σ⁺ is finite, full boundary is real.
-          if (sigma > 0.0 && h[i] > sigma && !(*out)[i].starved && step[i] < 0.0) {
-            alpha = std::min(alpha, 0.5 * (h[i] - sigma) / -step[i]);
+          // A sliding flooded film's load grows steeply as h → σ⁺ (φx → 0) and drops to the
+          // asperities' below σ: σ is a barrier it must not jump (at most half the way) —
+          // as long as the film at σ⁺ can carry F_R. Near a dead centre (little sliding,
+          // high gas load) it may not: then the node may cross to its asperities. Starved
+          // nodes may always cross: their capacity at σ⁺ is finite, full boundary is real.
+          if (sigma > 0.0 && h[i] > sigma && !(*out)[i].starved && step[i] < 0.0 &&
+              h[i] + step[i] < sigma + 0.5 * (h[i] - sigma)) {
+            if (!barrier_known[i]) {
+              (void)solvers[i]->solve_film(in[i], sigma * (1.0 + 1e-6), scratch);
+              ++res.section_solves;
+              res.film_evaluations += scratch.iterations;
+              barrier[i] = scratch.load_hydro_N_per_m + scratch.load_asperity_N_per_m > f_r;
+              barrier_known[i] = true;
+            }
+            if (barrier[i]) alpha = std::min(alpha, 0.5 * (h[i] - sigma) / -step[i]);
           }
         }
         for (int ls = 0; ls < kMaxLineSearch; ++ls, alpha *= 0.5) {
