@@ -330,6 +330,30 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
       bool converged = false;
       int iterations = 0;
       const double load_scale = std::max(f_r, 1.0);
+      // The coupling residual for films hh, ring motion (a0, ac, as) and the net loads in
+      // `net`: r_i = h_i − d_i + [C·net]_i + a0 + ac cos φ_i + as sin φ_i (m) and the three
+      // balances Σ net·{1, 2cos, 2sin}/N (N/m). Returns the merit: the worse of the largest
+      // relative gap over coupling_tolerance and the largest balance over tolerance·F_R.
+      auto coupling_merit = [&](const std::vector<double>& hh, double a0, double ac, double as,
+                                Eigen::VectorXd& r) {
+        const Eigen::VectorXd cnet = cmat * net;
+        double e0 = 0.0, ec = 0.0, es = 0.0;
+        for (int i = 0; i < n; ++i) {
+          e0 += net[i] / n;
+          ec += 2.0 * net[i] * cs[i] / n;
+          es += 2.0 * net[i] * sn[i] / n;
+        }
+        double gap = 0.0;
+        for (int i = 0; i < n; ++i) {
+          r[i] = hh[i] - d[i] + cnet[i] + a0 + ac * cs[i] + as * sn[i];
+          gap = std::max(gap, std::isfinite(r[i]) ? std::abs(r[i]) / hh[i] : kInfMerit);
+        }
+        r[n] = e0;
+        r[n + 1] = ec;
+        r[n + 2] = es;
+        const double balance = std::max({std::abs(e0), std::abs(ec), std::abs(es)}) / load_scale;
+        return std::max(gap / num.coupling_tolerance, balance / num.tolerance);
+      };
       // Residual at the current (h, t), sections solved into (*out) / load / stiff.
       auto residual = [&](const std::vector<double>& hh, double a0, double ac, double as,
                           Eigen::VectorXd& r) {
@@ -343,24 +367,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         }
         sections_s += std::chrono::duration<double>(Clock::now() - ts).count();
         for (int i = 0; i < n; ++i) net[i] = f_r - load[i];
-        const Eigen::VectorXd cnet = cmat * net;
-        double e0 = 0.0, ec = 0.0, es = 0.0;
-        for (int i = 0; i < n; ++i) {
-          e0 += net[i] / n;
-          ec += 2.0 * net[i] * cs[i] / n;
-          es += 2.0 * net[i] * sn[i] / n;
-        }
-        double gap = 0.0;
-        for (int i = 0; i < n; ++i) {
-          r[i] = hh[i] - d[i] + cnet[i] + a0 + ac * cs[i] + as * sn[i];
-          gap = std::max(gap, std::abs(r[i]) / hh[i]);
-        }
-        r[n] = e0;
-        r[n + 1] = ec;
-        r[n + 2] = es;
-        const double balance = std::max({std::abs(e0), std::abs(ec), std::abs(es)}) / load_scale;
-        // Merit: both criteria relative to their tolerances.
-        return std::max(gap / num.coupling_tolerance, balance / num.tolerance);
+        return coupling_merit(hh, a0, ac, as, r);
       };
       double merit = residual(h, t0, tx, ty, rhs);
       std::vector<double> h_try(n);
@@ -492,24 +499,9 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
             in[i].applied_load_N_per_m = f_r;
           }
           fallback_sections_s += std::chrono::duration<double>(Clock::now() - tw).count();
-          const Eigen::VectorXd cnet = cmat * net;
-          double e0 = 0.0, ec = 0.0, es = 0.0, gap = 0.0;
-          for (int i = 0; i < n; ++i) {
-            e0 += net[i] / n;
-            ec += 2.0 * net[i] * cs[i] / n;
-            es += 2.0 * net[i] * sn[i] / n;
-          }
-          for (int i = 0; i < n; ++i) {
-            r[i] = hh[i] - d[i] + cnet[i] + a0 + ac * cs[i] + as * sn[i];
-            gap = std::max(gap, std::isfinite(r[i]) ? std::abs(r[i]) / hh[i] : kInfMerit);
-          }
-          r[n] = e0;
-          r[n + 1] = ec;
-          r[n + 2] = es;
-          const double balance = std::max({std::abs(e0), std::abs(ec), std::abs(es)}) / load_scale;
-          return std::max(gap / num.coupling_tolerance, balance / num.tolerance);
+          return coupling_merit(hh, a0, ac, as, r);
         };
-        // t from the current films: the mean, cos and sin content of h − d + C·net.
+        // The ring motion t starts from the film Newton's last value.
         double merit_w = residual_w(w_load, t0, tx, ty, rhs);
         for (int it = 0; it < kMaxCouplingIterations && merit_w > 1.0; ++it, ++iterations) {
           // Unknowns (W, t), rows: gap (m) and the three balances scaled to metres by the
