@@ -7,6 +7,7 @@ add_library(ringguard_offline STATIC
   src/cycle.cpp
   src/h5_writer.cpp
   src/cycle_output.cpp
+  src/thermal_fe.cpp
 )
 add_library(ringguard::offline ALIAS ringguard_offline)
 target_include_directories(ringguard_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -33,3 +33,6 @@ ringguard_test(NAME test_engine_config LABELS unit
 ringguard_test(NAME test_cycle LABELS slow
   SOURCES test_cycle.cpp
   LIBS ringguard::offline)
+ringguard_test(NAME test_thermal_fe LABELS unit
+  SOURCES test_thermal_fe.cpp
+  LIBS ringguard::offline)
