@@ -347,6 +347,32 @@ Eigen::VectorXd solve_spd(const SparseMatrix& a, const Eigen::VectorXd& b) {
   return ldlt.solve(b);
 }
 
+// Picard iteration on the temperature dependence of the properties: `build(t, trip, rhs)`
+// assembles the linear system at the iterate t; solve, repeat until max |ΔT| ≤ tolerance.
+template <class Build>
+Eigen::VectorXd picard(const ThermalSolverOptions& o, int n, const Eigen::VectorXd& start,
+                       ThermalSolveReport* report, Build&& build) {
+  Eigen::VectorXd t = start;
+  ThermalSolveReport rep;
+  Triplets trip;
+  Eigen::VectorXd rhs;
+  for (int it = 0; it < o.max_picard_iterations; ++it) {
+    build(t, trip, rhs);
+    SparseMatrix a(n, n);
+    a.setFromTriplets(trip.begin(), trip.end());
+    const Eigen::VectorXd t_new = solve_spd(a, rhs);
+    rep.iterations = it + 1;
+    rep.last_change_K = (t_new - t).cwiseAbs().maxCoeff();
+    t = t_new;
+    if (rep.last_change_K <= o.picard_tolerance_K) {
+      rep.converged = true;
+      break;
+    }
+  }
+  if (report != nullptr) *report = rep;
+  return t;
+}
+
 }  // namespace
 
 Eigen::VectorXd CylinderThermalFe::solve_steady(const Eigen::VectorXd& initial_guess_K,
@@ -371,24 +397,12 @@ Eigen::VectorXd CylinderThermalFe::solve_steady(const Eigen::VectorXd& initial_g
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   as.surfaces(h_trip, f);
 
-  Eigen::VectorXd t = initial_guess_K;
-  ThermalSolveReport rep;
-  for (int it = 0; it < options_.max_picard_iterations; ++it) {
-    Triplets trip = h_trip;
-    as.volume(t, &trip, nullptr, false, nullptr);
-    SparseMatrix a(n, n);
-    a.setFromTriplets(trip.begin(), trip.end());
-    const Eigen::VectorXd t_new = solve_spd(a, f);
-    rep.iterations = it + 1;
-    rep.last_change_K = (t_new - t).cwiseAbs().maxCoeff();
-    t = t_new;
-    if (rep.last_change_K <= options_.picard_tolerance_K) {
-      rep.converged = true;
-      break;
-    }
-  }
-  if (report != nullptr) *report = rep;
-  return t;
+  return picard(options_, n, initial_guess_K, report,
+                [&](const Eigen::VectorXd& t, Triplets& trip, Eigen::VectorXd& rhs) {
+                  trip = h_trip;
+                  as.volume(t, &trip, nullptr, false, nullptr);
+                  rhs = f;
+                });
 }
 
 Eigen::VectorXd CylinderThermalFe::step(const Eigen::VectorXd& temps_K, double dt_s,
@@ -407,38 +421,26 @@ Eigen::VectorXd CylinderThermalFe::step(const Eigen::VectorXd& temps_K, double d
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   as.surfaces(h_trip, f);
 
-  Eigen::VectorXd t = temps_K;
-  ThermalSolveReport rep;
-  for (int it = 0; it < options_.max_picard_iterations; ++it) {
-    Triplets trip = h_trip;
-    Triplets c_trip;
-    Eigen::VectorXd c_lumped = Eigen::VectorXd::Zero(n);
-    as.volume(t, &trip, &c_trip, lumped, &c_lumped);
-    Eigen::VectorXd rhs = f;
-    if (lumped) {
-      for (int a = 0; a < n; ++a) {
-        trip.emplace_back(a, a, c_lumped[a] / dt_s);
-        rhs[a] += c_lumped[a] / dt_s * temps_K[a];
-      }
-    } else {
-      SparseMatrix c(n, n);
-      c.setFromTriplets(c_trip.begin(), c_trip.end());
-      rhs += (c * temps_K) / dt_s;
-      for (const auto& e : c_trip) trip.emplace_back(e.row(), e.col(), e.value() / dt_s);
-    }
-    SparseMatrix a(n, n);
-    a.setFromTriplets(trip.begin(), trip.end());
-    const Eigen::VectorXd t_new = solve_spd(a, rhs);
-    rep.iterations = it + 1;
-    rep.last_change_K = (t_new - t).cwiseAbs().maxCoeff();
-    t = t_new;
-    if (rep.last_change_K <= options_.picard_tolerance_K) {
-      rep.converged = true;
-      break;
-    }
-  }
-  if (report != nullptr) *report = rep;
-  return t;
+  return picard(options_, n, temps_K, report,
+                [&](const Eigen::VectorXd& t, Triplets& trip, Eigen::VectorXd& rhs) {
+                  trip = h_trip;
+                  Triplets c_trip;
+                  Eigen::VectorXd c_lumped = Eigen::VectorXd::Zero(n);
+                  as.volume(t, &trip, &c_trip, lumped, &c_lumped);
+                  rhs = f;
+                  if (lumped) {
+                    for (int a = 0; a < n; ++a) {
+                      trip.emplace_back(a, a, c_lumped[a] / dt_s);
+                      rhs[a] += c_lumped[a] / dt_s * temps_K[a];
+                    }
+                  } else {
+                    SparseMatrix c(n, n);
+                    c.setFromTriplets(c_trip.begin(), c_trip.end());
+                    rhs += (c * temps_K) / dt_s;
+                    for (const auto& e : c_trip)
+                      trip.emplace_back(e.row(), e.col(), e.value() / dt_s);
+                  }
+                });
 }
 
 SurfaceHeatFlows CylinderThermalFe::heat_flows(const Eigen::VectorXd& temps_K) const {
