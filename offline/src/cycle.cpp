@@ -94,8 +94,8 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
   const double stroke = models::stroke_m(g);
 
   // Ring: FE compliance (bending only) and the elastic pressure of its tension.
-  const RingSection sec{0.5 * geo.bore_m - 0.5 * ring.radial_thickness_m, b,
-                        ring.radial_thickness_m, ring.youngs_modulus_Pa, ring.poisson_ratio};
+  const RingSection sec = RingSection::for_bore(geo.bore_m, b, ring.radial_thickness_m,
+                                                ring.youngs_modulus_Pa, ring.poisson_ratio);
   RingFeOptions fe_options;
   fe_options.topology = ring.topology == models::RingTopology::kClosed
                             ? RingTopology::kClosed
@@ -179,7 +179,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
   std::vector<std::unique_ptr<models::RingSectionSolver>> solvers(n);
   for (auto& s : solvers) s = std::make_unique<models::RingSectionSolver>();
   std::vector<models::SectionInputs> in(n, base);
-  auto out = std::make_unique<std::vector<models::SectionResult>>(n);
+  std::vector<models::SectionResult> out(n);
 
   const std::size_t sn_total = static_cast<std::size_t>(steps) * n;
   std::vector<double> h(n, 0.0), h_prev(n, 0.0), h_older(n, 0.0), film_left(n, 0.0);
@@ -196,6 +196,30 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
   Eigen::MatrixXd jac(n + 3, n + 3);
   Eigen::VectorXd rhs(n + 3), net(n);
   std::vector<double> load(n), stiff(n), d(n);
+  const std::vector<double> minus_one(n, -1.0);
+  // The bordered Newton system both coupling solves share. The caller fills the N×N block
+  // (d gap_i / d unknown_j); this adds the columns of the ring's rigid motion (1, cos φ_i,
+  // sin φ_i), the three balance rows d(Σ net·{1, 2cos, 2sin}/N)/d unknown_j =
+  // −dload_j·{1, 2cos φ_j, 2sin φ_j}/N given as row_factor[j] and scaled by w to metres, and
+  // the zero block, then solves J·step = −rhs with rhs's balance rows scaled alike.
+  auto solve_bordered = [&](const std::vector<double>& row_factor, double w) {
+    for (int i = 0; i < n; ++i) {
+      jac(i, n) = 1.0;
+      jac(i, n + 1) = cs[i];
+      jac(i, n + 2) = sn[i];
+    }
+    for (int j = 0; j < n; ++j) {
+      jac(n, j) = w * row_factor[j] / n;
+      jac(n + 1, j) = w * 2.0 * row_factor[j] * cs[j] / n;
+      jac(n + 2, j) = w * 2.0 * row_factor[j] * sn[j] / n;
+    }
+    for (int r = n; r < n + 3; ++r) {
+      for (int c = n; c < n + 3; ++c) jac(r, c) = 0.0;
+    }
+    Eigen::VectorXd scaled = -rhs;
+    for (int r = n; r < n + 3; ++r) scaled[r] *= w;
+    return Eigen::VectorXd(jac.partialPivLu().solve(scaled));
+  };
 
   for (int cycle = 1; cycle <= num.max_cycles; ++cycle) {
     for (auto* v : {&res.crank_deg, &res.time_s, &res.ring_velocity_m_per_s, &res.ring_z_m,
@@ -279,8 +303,8 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         for (int i = 0; i < n; ++i) {
           in[i].squeeze = models::SqueezeMode::kExplicit;
           in[i].squeeze_rate_m_per_s = 0.0;
-          (void)solvers[i]->solve_load(in[i], (*out)[i]);
-          h[i] = (*out)[i].h_min_m;
+          (void)solvers[i]->solve_load(in[i], out[i]);
+          h[i] = out[i].h_min_m;
           in[i].squeeze = models::SqueezeMode::kImplicit;
         }
         double mean = 0.0;
@@ -311,13 +335,12 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         const auto tb = Clock::now();
         for (int i = 0; i < n; ++i) {
           if (h[i] > sigma * (1.0 + 1e-3)) continue;
-          in[i].squeeze = models::SqueezeMode::kImplicit;
-          if (solvers[i]->solve_load(in[i], (*out)[i]) == models::SectionStatus::kConverged &&
-              (*out)[i].h_min_m > sigma) {
-            h[i] = (*out)[i].h_min_m;
+          if (solvers[i]->solve_load(in[i], out[i]) == models::SectionStatus::kConverged &&
+              out[i].h_min_m > sigma) {
+            h[i] = out[i].h_min_m;
           }
           ++res.section_solves;
-          res.film_evaluations += (*out)[i].iterations;
+          res.film_evaluations += out[i].iterations;
         }
         sections_s += std::chrono::duration<double>(Clock::now() - tb).count();
       }
@@ -354,16 +377,16 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         const double balance = std::max({std::abs(e0), std::abs(ec), std::abs(es)}) / load_scale;
         return std::max(gap / num.coupling_tolerance, balance / num.tolerance);
       };
-      // Residual at the current (h, t), sections solved into (*out) / load / stiff.
+      // Residual at the current (h, t), sections solved into out / load / stiff.
       auto residual = [&](const std::vector<double>& hh, double a0, double ac, double as,
                           Eigen::VectorXd& r) {
         const auto ts = Clock::now();
         for (int i = 0; i < n; ++i) {
-          (void)solvers[i]->solve_film(in[i], hh[i], (*out)[i]);
+          (void)solvers[i]->solve_film(in[i], hh[i], out[i]);
           ++res.section_solves;
-          res.film_evaluations += (*out)[i].iterations;
-          load[i] = (*out)[i].load_hydro_N_per_m + (*out)[i].load_asperity_N_per_m;
-          stiff[i] = (*out)[i].stiffness_N_per_m2;
+          res.film_evaluations += out[i].iterations;
+          load[i] = out[i].load_hydro_N_per_m + out[i].load_asperity_N_per_m;
+          stiff[i] = out[i].stiffness_N_per_m2;
         }
         sections_s += std::chrono::duration<double>(Clock::now() - ts).count();
         for (int i = 0; i < n; ++i) net[i] = f_r - load[i];
@@ -399,21 +422,8 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         for (int i = 0; i < n; ++i) {
           for (int j = 0; j < n; ++j) jac(i, j) = cmat(i, j) * stiff[j];
           jac(i, i) += 1.0;
-          jac(i, n) = 1.0;
-          jac(i, n + 1) = cs[i];
-          jac(i, n + 2) = sn[i];
         }
-        for (int j = 0; j < n; ++j) {
-          jac(n, j) = w * stiff[j] / n;
-          jac(n + 1, j) = w * 2.0 * stiff[j] * cs[j] / n;
-          jac(n + 2, j) = w * 2.0 * stiff[j] * sn[j] / n;
-        }
-        for (int r = n; r < n + 3; ++r) {
-          for (int c = n; c < n + 3; ++c) jac(r, c) = 0.0;
-        }
-        Eigen::VectorXd scaled = -rhs;
-        for (int r = n; r < n + 3; ++r) scaled[r] *= w;
-        const Eigen::VectorXd step = jac.partialPivLu().solve(scaled);
+        const Eigen::VectorXd step = solve_bordered(stiff, w);
         coupling_s += std::chrono::duration<double>(Clock::now() - tc).count();
         if (!step.allFinite()) break;
         double alpha = 1.0;
@@ -425,10 +435,12 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
           // as long as the film at σ⁺ can carry F_R. Near a dead centre (little sliding,
           // high gas load) it may not: then the node may cross to its asperities. Starved
           // nodes may always cross: their capacity at σ⁺ is finite, full boundary is real.
-          if (sigma > 0.0 && h[i] > sigma && !(*out)[i].starved && step[i] < 0.0 &&
+          if (sigma > 0.0 && h[i] > sigma && !out[i].starved && step[i] < 0.0 &&
               h[i] + step[i] < sigma + 0.5 * (h[i] - sigma)) {
             if (!barrier_known[i]) {
+              const auto tp = Clock::now();
               (void)solvers[i]->solve_film(in[i], sigma * (1.0 + 1e-6), scratch);
+              sections_s += std::chrono::duration<double>(Clock::now() - tp).count();
               ++res.section_solves;
               res.film_evaluations += scratch.iterations;
               barrier[i] = scratch.load_hydro_N_per_m + scratch.load_asperity_N_per_m > f_r;
@@ -468,7 +480,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
         const auto tl = Clock::now();
         // The film Newton's last state stands if the fallback does not converge either.
         const std::vector<double> h_film = h;
-        const std::vector<models::SectionResult> out_film = *out;
+        const std::vector<models::SectionResult> out_film = out;
         const double t_film[3] = {t0, tx, ty};
         std::vector<double> w_load(n), w_try(n), dhdw(n), hh(n);
         // Start from the uniform load F_R: it meets the three balances exactly and is the
@@ -482,7 +494,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
             net[i] = f_r - ww[i];
             // At a detachment limit every load between the asperities' and the attached
             // film's capacity has the same film: no new solve while W stays inside.
-            const auto& o = (*out)[i];
+            const auto& o = out[i];
             if (o.status == models::SectionStatus::kDetachmentLimit &&
                 ww[i] > o.load_asperity_N_per_m && ww[i] < o.detachment_capacity_N_per_m) {
               hh[i] = o.h_min_m;
@@ -490,11 +502,11 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
               continue;
             }
             in[i].applied_load_N_per_m = ww[i];
-            const auto st = solvers[i]->solve_load(in[i], (*out)[i]);
+            const auto st = solvers[i]->solve_load(in[i], out[i]);
             ++res.section_solves;
-            res.film_evaluations += (*out)[i].iterations;
-            hh[i] = (*out)[i].h_min_m;
-            const double k = (*out)[i].stiffness_N_per_m2;
+            res.film_evaluations += out[i].iterations;
+            hh[i] = out[i].h_min_m;
+            const double k = out[i].stiffness_N_per_m2;
             dhdw[i] = st == models::SectionStatus::kDetachmentLimit || !(k > 0.0) ? 0.0 : -1.0 / k;
             in[i].applied_load_N_per_m = f_r;
           }
@@ -512,21 +524,8 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
           for (int i = 0; i < n; ++i) {
             for (int j = 0; j < n; ++j) jac(i, j) = -cmat(i, j);
             jac(i, i) += dhdw[i];
-            jac(i, n) = 1.0;
-            jac(i, n + 1) = cs[i];
-            jac(i, n + 2) = sn[i];
           }
-          for (int j = 0; j < n; ++j) {
-            jac(n, j) = -wscale / n;
-            jac(n + 1, j) = -wscale * 2.0 * cs[j] / n;
-            jac(n + 2, j) = -wscale * 2.0 * sn[j] / n;
-          }
-          for (int r = n; r < n + 3; ++r) {
-            for (int c = n; c < n + 3; ++c) jac(r, c) = 0.0;
-          }
-          Eigen::VectorXd scaled = -rhs;
-          for (int r = n; r < n + 3; ++r) scaled[r] *= wscale;
-          const Eigen::VectorXd step = jac.partialPivLu().solve(scaled);
+          const Eigen::VectorXd step = solve_bordered(minus_one, wscale);
           if (!step.allFinite()) break;
           double alpha = 1.0;
           for (int i = 0; i < n; ++i) {  // loads stay positive, at most ×10 per step
@@ -555,19 +554,18 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
           converged = true;
           h = hh;
           for (int i = 0; i < n; ++i) {  // outputs of cached limit nodes at their final load
-            load[i] = w_load[i];
-            const double carried = (*out)[i].load_hydro_N_per_m + (*out)[i].load_asperity_N_per_m;
+            const double carried = out[i].load_hydro_N_per_m + out[i].load_asperity_N_per_m;
             if (std::abs(carried - w_load[i]) > num.tolerance * load_scale) {
               in[i].applied_load_N_per_m = w_load[i];
-              (void)solvers[i]->solve_load(in[i], (*out)[i]);
+              (void)solvers[i]->solve_load(in[i], out[i]);
               ++res.section_solves;
-              res.film_evaluations += (*out)[i].iterations;
+              res.film_evaluations += out[i].iterations;
               in[i].applied_load_N_per_m = f_r;
             }
           }
         } else {
           h = h_film;
-          *out = out_film;
+          out = out_film;
           t0 = t_film[0];
           tx = t_film[1];
           ty = t_film[2];
@@ -588,7 +586,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
       res.step_converged[s] = converged ? 1 : 0;
       res.step_iterations[s] = iterations;
       for (int i = 0; i < n; ++i) {
-        const auto& r = (*out)[i];
+        const auto& r = out[i];
         const std::size_t q = static_cast<std::size_t>(s) * n + i;
         res.h_min_m[q] = h[i];
         res.load_hydro_N_per_m[q] = r.load_hydro_N_per_m;

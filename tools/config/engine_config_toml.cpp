@@ -1155,10 +1155,10 @@ EngineConfig Loader::run() {
   if (auto s = top.section("numerics")) read_numerics(*s, c.numerics);
   top.finish();
 
-  // Every problem, reading problems first. A wrong type or a missing required value took
-  // a placeholder that validate() refuses: its issue completes the reading problem with
-  // the accepted range instead of being listed twice. Issues under a table the reader
-  // could not use (spoiled) and ranges computed from a refused value are consequences.
+  // Every problem, reading problems first. A wrong type or a missing required value is
+  // stored as NaN (INT_MIN for whole numbers), which validate() refuses: its issue completes the
+  // reading problem with the accepted range instead of being listed twice. Issues under a table the
+  // reader could not use (spoiled) and ranges computed from a refused value are consequences.
   const auto issues = models::validate(c);
   std::vector<bool> used(issues.size(), false);
   std::vector<std::string> out;

@@ -170,6 +170,14 @@ def node_stats(a):
                  for f in (np.ma.min, np.ma.mean, np.ma.max))
 
 
+def node_band(ax, x, lo, mean, hi, fill, line, mean_lw, min_lw, max_label):
+    """The min-max band over the ring nodes with its mean, min (red) and max lines."""
+    ax.fill_between(x, lo, hi, color=fill[0], alpha=fill[1], lw=0, label="min–max over nodes")
+    ax.plot(x, mean, color=line, lw=mean_lw, label="mean over nodes")
+    ax.plot(x, lo, color="#c0272d", lw=min_lw, label="min over nodes")
+    ax.plot(x, hi, color=line, lw=0.6, alpha=0.7, **({"label": max_label} if max_label else {}))
+
+
 def length_unit(maxabs):
     """(scale, label) for lengths of magnitude maxabs metres."""
     if maxabs >= 0.9995e-6:
@@ -252,10 +260,8 @@ def fig_film_vs_crank(plt, d, meta, sel, step_deg):
     lo, mean, hi = node_stats(h)
     fig, ax = plt.subplots(figsize=(10, 5.2), layout="constrained")
     crank_axis(ax)
-    ax.fill_between(crank, lo, hi, color="#86b8e8", alpha=0.55, lw=0, label="min–max over nodes")
-    ax.plot(crank, mean, color="#1f4e9c", lw=1.2, label="mean over nodes")
-    ax.plot(crank, lo, color="#c0272d", lw=1.4, label="min over nodes")
-    ax.plot(crank, hi, color="#1f4e9c", lw=0.6, alpha=0.7)
+    node_band(ax, crank, lo, mean, hi, fill=("#86b8e8", 0.55), line="#1f4e9c", mean_lw=1.2,
+              min_lw=1.4, max_label=None)
     mark_nonconverged(ax, crank, d["/step/converged"], step_deg)
     if np.ma.count(h):
         k, i = np.unravel_index(np.ma.argmin(h), h.shape)
@@ -481,10 +487,8 @@ def fig_bore_film_trr(plt, d, meta, step_deg):
     lo, mean, hi = node_stats(f)
     fig, ax = plt.subplots(figsize=(10, 5.2), layout="constrained")
     crank_axis(ax)
-    ax.fill_between(crank, lo, hi, color="#f5d76e", alpha=0.6, lw=0, label="min–max over nodes")
-    ax.plot(crank, mean, color="#a05a00", lw=1.3, label="mean over nodes")
-    ax.plot(crank, lo, color="#c0272d", lw=1.0, label="min over nodes")
-    ax.plot(crank, hi, color="#a05a00", lw=0.6, alpha=0.7, label="max over nodes")
+    node_band(ax, crank, lo, mean, hi, fill=("#f5d76e", 0.6), line="#a05a00", mean_lw=1.3,
+              min_lw=1.0, max_label="max over nodes")
     mark_nonconverged(ax, crank, d["/step/converged"], step_deg)
     ax.set_ylabel("bore oil film at top-ring reversal (µm)")
     if np.ma.count(f):

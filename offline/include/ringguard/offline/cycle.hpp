@@ -16,7 +16,11 @@
 //     reaction, and the ring's mean radius t₀ and translation (t_x, t_y) free: the ring
 //     floats in its groove and its tension is carried as the constant elastic pressure p_e.
 //     Three balances close the system: Σ(F_R − F_L)·{1, cos φ, sin φ} = 0. Newton on
-//     (h, t₀, t_x, t_y) with the sections' analytic stiffness, to `coupling_tolerance`;
+//     (h, t₀, t_x, t_y) with the sections' analytic stiffness, to `coupling_tolerance`
+//     (the load balance to `tolerance`); where it stalls at a section's detachment limit,
+//     the same system is solved for the nodal loads W with h = h(W) (solve_load). A step
+//     that meets neither is counted, flagged (step_converged = 0) and keeps the film
+//     Newton's last state;
 //  4. exposed bore cells evaporate (eq. 23); wear is booked on the cells under the ring.
 // Cycles repeat until the film history repeats to `repeat_tolerance`.
 //
