@@ -10,18 +10,32 @@
 namespace ringguard::models {
 namespace {
 
-using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;
-
-// y (+)= A x for a row-major rows × cols matrix, by one vectorised Eigen dot product per row:
-// no temporaries on any path (Eigen's general matrix–vector kernel may take a scratch
-// buffer for its right-hand side), and the sums are bit-reproducible.
+// y (+)= A x for a column-major rows × cols matrix. Register-blocked: 8 rows at a time are
+// accumulated in a fixed-size Eigen vector (explicit SIMD) over all columns, then the
+// remaining rows one by one. No temporaries on any path — Eigen's general matrix–vector
+// kernel may take a scratch buffer for its right-hand side — and a fixed summation order,
+// so results are bit-reproducible. Measured within ≈ 20 % of that kernel at 282 × 160.
 void mat_vec(std::span<const double> a, std::size_t rows, std::span<const double> x, double* y,
              bool accumulate) noexcept {
-  const auto cols = static_cast<Eigen::Index>(x.size());
-  const ConstVecMap xv(x.data(), cols);
-  for (std::size_t i = 0; i < rows; ++i) {
-    const double d = ConstVecMap(a.data() + i * x.size(), cols).dot(xv);
-    y[i] = accumulate ? y[i] + d : d;
+  constexpr std::size_t kBlock = 8;
+  using Block = Eigen::Matrix<double, static_cast<int>(kBlock), 1>;
+  std::size_t i0 = 0;
+  for (; i0 + kBlock <= rows; i0 += kBlock) {
+    Block acc = Block::Zero();
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      acc += x[j] * Eigen::Map<const Block>(a.data() + j * rows + i0);
+    }
+    Eigen::Map<Block> out(y + i0);
+    if (accumulate) {
+      out += acc;
+    } else {
+      out = acc;
+    }
+  }
+  for (std::size_t i = i0; i < rows; ++i) {
+    double sum = 0.0;
+    for (std::size_t j = 0; j < x.size(); ++j) sum += a[j * rows + i] * x[j];
+    y[i] = accumulate ? y[i] + sum : sum;
   }
 }
 

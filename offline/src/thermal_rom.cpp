@@ -982,11 +982,8 @@ Eigen::VectorXd rom_field_K(const ThermalRom& rom, const Eigen::VectorXd& state)
 
 // ---------------------------------------------------------------------------------------------
 namespace {
-std::vector<double> row_major(const Eigen::MatrixXd& m) {
-  std::vector<double> out(static_cast<std::size_t>(m.size()));
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      out.data(), m.rows(), m.cols()) = m;
-  return out;
+std::vector<double> column_major(const Eigen::MatrixXd& m) {
+  return {m.data(), m.data() + m.size()};
 }
 std::vector<double> to_vector(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
 }  // namespace
@@ -1007,13 +1004,13 @@ ThermalRomOnline::ThermalRomOnline(const ThermalRom& rom, SapphireLimitsConfig l
   for (int s = 0; s < kAmbientInputs; ++s)
     base_.ambient_K[static_cast<std::size_t>(s)] = rom.ambient_K[s];
   base_.limits = limits_.limits;
-  transition_ = row_major(rom.transition);
-  input_ = row_major(rom.input);
+  transition_ = column_major(rom.transition);
+  input_ = column_major(rom.input);
   uniform_ = to_vector(rom.uniform_coords);
-  node_output_ = row_major(rom.node_output);
-  camera_output_ = row_major(rom.camera_output);
-  gain_ = row_major(rom.kalman_gain);
-  stress_output_ = row_major(rom.stress_output);
+  node_output_ = column_major(rom.node_output);
+  camera_output_ = column_major(rom.camera_output);
+  gain_ = column_major(rom.kalman_gain);
+  stress_output_ = column_major(rom.stress_output);
   stress_offset_ = to_vector(rom.stress_offset_Pa);
   stress_corr_ = rom.stress_corr_Pa_per_K;
   transform_v_ = to_vector(rom.transform_V_K);

@@ -61,12 +61,13 @@ struct ViewData {
     for (int i = 0; i <= 2000; ++i)
       inverse_t.push_back(kRef_K + (v0 + i * slope * 0.5 - kRef_K) / slope);
   }
-  double& a(int i, int j) { return transition[static_cast<std::size_t>(i * order + j)]; }
-  double& b(int i, int j) { return input[static_cast<std::size_t>(i * (zones + 4) + j)]; }
-  double& out(int i, int j) { return node_output[static_cast<std::size_t>(i * order + j)]; }
-  double& cam(int i, int j) { return camera_output[static_cast<std::size_t>(i * order + j)]; }
-  double& k(int i, int j) { return gain[static_cast<std::size_t>(i * cameras + j)]; }
-  double& st(int i, int j) { return stress_output[static_cast<std::size_t>(i * order + j)]; }
+  // Column-major (i, j) accessors: rows are order, order, nodes, cameras, order, 3·points.
+  double& a(int i, int j) { return transition[static_cast<std::size_t>(j * order + i)]; }
+  double& b(int i, int j) { return input[static_cast<std::size_t>(j * order + i)]; }
+  double& out(int i, int j) { return node_output[static_cast<std::size_t>(j * nodes + i)]; }
+  double& cam(int i, int j) { return camera_output[static_cast<std::size_t>(j * cameras + i)]; }
+  double& k(int i, int j) { return gain[static_cast<std::size_t>(j * order + i)]; }
+  double& st(int i, int j) { return stress_output[static_cast<std::size_t>(j * 3 * points + i)]; }
 
   [[nodiscard]] SapphireRomView view() const {
     SapphireRomView v;
@@ -296,6 +297,18 @@ TEST(SapphireRisk, HeatingRateIsExactOnARamp) {
   for (int k = 0; k < 6000; ++k) ASSERT_EQ(m.step(u), SapphireStatus::kOk);  // 30 τ
   EXPECT_CLOSE(m.heating_rates_K_per_s()[0], ramp_K_per_s, rel(1e-9));
   EXPECT_CLOSE(m.heating_rates_K_per_s()[1], 0.0, abs(1e-12));
+
+  // A camera correction moves node 0 by +10 K (gain 1 on z₀); with no heat after it the
+  // temperature stays, so the next step's rate is 0 — not the β·10 K/Δt ≈ 50 K/s a jump
+  // read as heating would give.
+  SapphireRiskModel c(d.view());
+  const std::vector<double> zero(4, 0.0);
+  ASSERT_EQ(c.step(zero), SapphireStatus::kOk);
+  const std::vector<double> y{c.camera_temperatures_K()[0] + 10.0};
+  ASSERT_EQ(c.correct(y, std::vector<std::uint8_t>{1}), SapphireStatus::kOk);
+  EXPECT_CLOSE(c.node_temperatures_K()[0], kRef_K + 10.0, abs(1e-9));
+  ASSERT_EQ(c.step(zero), SapphireStatus::kOk);
+  EXPECT_CLOSE(c.heating_rates_K_per_s()[0], 0.0, abs(1e-9));
 }
 
 TEST(SapphireRisk, NonFiniteAndMisSizedInputLeaveTheStateAlone) {
@@ -411,7 +424,7 @@ TEST(SapphireRisk, RealTimeEntryPointsDoNotAllocate) {
     for (int j = 0; j < d.zones + 4; ++j) d.b(i, j) = 1e-5 * uni(rng);
     for (int j = 0; j < d.cameras; ++j) d.k(i, j) = 0.01 * uni(rng);
   }
-  for (double& x : d.node_output) x = 0.1 * uni(rng);
+  for (double& x : d.node_output) x = 0.01 * uni(rng);  // keeps T within the tables
   for (double& x : d.camera_output) x = 0.1 * uni(rng);
   for (double& x : d.stress_output) x = 1e5 * uni(rng);
   for (int i = 0; i < d.nodes; i += 3) d.surface.push_back(i);

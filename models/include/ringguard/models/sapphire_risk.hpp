@@ -19,7 +19,8 @@
 //     with the temperature and do not count as heating.
 // IR correction (a camera frame): innovation per valid zone ν = (y − ŷ)·dV/dT(ŷ), ŷ the
 // model's zone temperature V⁻¹(T_ref + H z); z += K ν with the offline steady-state gain
-// (designed for a frame every camera_period_steps steps and all zones). A zone flagged
+// (designed for a frame every offline::ThermalRom::camera_period_steps steps — call correct()
+// at that cadence, after the step that ends the frame — and all zones). A zone flagged
 // invalid or non-finite is left out (its gain column unused: suboptimal but still a
 // correction towards the data). There is deliberately no innovation gate: a hot spot the
 // heat input misses (scuffing) shows as a large innovation, and rejecting it would hide it.
@@ -74,7 +75,8 @@ struct SapphireRiskLimits {
 };
 
 /// A const view over the reduced-model data: what the artefact loader maps, or what
-/// offline::ThermalRomOnline::view() gives. Matrices row-major. n_in = zone_count + 4.
+/// offline::ThermalRomOnline::view() gives. Matrices column-major (Eigen's layout: entry
+/// (i, j) at [j·rows + i]). n_in = zone_count + 4.
 struct SapphireRomView {
   int order{0};                                ///< state dimension, ≥ 1
   int zone_count{0};                           ///< heat-input zones, ≥ 1

@@ -14,17 +14,22 @@
 //        V(T) = T_ref + ∫_{T_ref}^{T} (k(s)/k_ref)^p ds,   k_ref = k(T_ref),
 //    and the model is the FE linearised at T_ref in V; every temperature output is mapped
 //    back node by node, T = V⁻¹(V). p = 1 is the Kirchhoff transform (steady conduction
-//    with flux boundaries exact; capacity ρc·k_ref/k wrong in transients); p = ½ keeps the
-//    effusivity √(kρc) — which sets the surface response of a short heat pulse — at its
-//    reference value (with ρc constant) and splits the error between conduction and
-//    capacity; p = 0 is the plain linear model. Measured against the nonlinear FE
-//    (tests/unit/test_thermal_rom.cpp, printed) p = ½ is the best of the three both for a
-//    moving ring band over seconds and at steady state with convective surfaces (where
-//    Kirchhoff's h·(T − T∞) → h·(V − V∞) error dominates); it is the default.
+//    with flux boundaries exact; capacity ρc·k_ref/k wrong in transients, and the films'
+//    h·(T − T∞) becomes h·(V − V∞)); p = ½ keeps the effusivity √(kρc) — which sets the
+//    surface response of a short heat pulse — at its reference value (with ρc constant) and
+//    splits the error between conduction and capacity; p = 0 is the plain linear model.
+//    Measured against the nonlinear FE (tests/unit/test_thermal_rom.cpp, printed), a ring
+//    with a growing scuffing spot over 3 s, 46 K peak rise, T_ref mid-band: bore
+//    temperature error 3.0 / 0.8 / 3.0 % of the rise for p = 0 / ½ / 1, through-wall ΔT
+//    2.9 / 1.35 / 5.0 %, stress 4.8 / 1.5 / 5.6 % of peak; steady states with convective
+//    films (prototype) likewise favour p ≤ ½. Default p = ½. The error grows with the
+//    distance from T_ref (T_ref at the start temperature instead: bore 1.0 %, ΔT 2.1 %),
+//    so T_ref belongs in the middle of the band where accuracy matters.
 //    Film temperatures enter as V(T∞). Stresses: the stress map is linear in the field T;
 //    the model gives the field V, so σ = S·(V − T_ref) + S_P·(V⁻¹(V) − V)_P + σ(T_ref),
 //    the nonlinear correction taken at the surface monitoring nodes P (the hottest nodes:
-//    under a bore heat load the correction T − V is largest there and decays inwards).
+//    under a bore heat load the correction T − V is largest there and decays inwards;
+//    without it the stress error above is 4.8 % instead of 1.5 %).
 // 2. Reduction, in two stages (the system is linear in V: C V̇ + (K + H)(V − T_ref) = B u).
 //    a. Intermediate model, rational Krylov (moment matching): the space spanned by
 //       (K + s C)⁻¹ B for every input column at the shifts s ∈ krylov_shifts_per_s (s = 0
@@ -332,7 +337,7 @@ struct SapphireLimitsConfig {
                                   models::kSapphireStrength_Pa.end()};
 };
 
-/// The reduced model in the online layout: row-major copies of a ThermalRom's matrices
+/// The reduced model in the online layout: copies of a ThermalRom's matrices
 /// and the limits, and a models::SapphireRomView over them (what the artefact loader will
 /// provide over mapped memory).
 class ThermalRomOnline {
