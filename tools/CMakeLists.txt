@@ -18,6 +18,7 @@ add_executable(ringguard
   ringguard/cmd_contact.cpp
   ringguard/cmd_section.cpp
   ringguard/cmd_cycle.cpp
+  ringguard/cmd_thermal.cpp
   ringguard/cmd_plot.cpp
   ringguard/options.cpp
 )

@@ -163,6 +163,9 @@ SapphireStatus validate(const SapphireRomView& v) noexcept {
   for (double a : v.ambient_K) {
     if (!std::isfinite(a) || a <= 0.0) return bad;
   }
+  for (double w : v.film_wall_K) {
+    if (!std::isfinite(w) || w < 0.0) return bad;
+  }
   const SapphireRiskLimits& l = v.limits;
   if (!std::isfinite(l.surface_temp_limit_K) || !std::isfinite(l.temp_ratio_base_K) ||
       !(l.surface_temp_limit_K > l.temp_ratio_base_K) || !std::isfinite(l.wall_dT_limit_K) ||
@@ -256,6 +259,21 @@ SapphireStatus SapphireRiskModel::reset(double temp_K) noexcept {
   return update_risk(in_range) ? SapphireStatus::kOk : SapphireStatus::kOutOfTableRange;
 }
 
+SapphireStatus SapphireRiskModel::set_state(std::span<const double> state) noexcept {
+  if (status_ != SapphireStatus::kOk) return status_;
+  if (state.size() != z_.size()) return SapphireStatus::kSizeMismatch;
+  for (double x : state) {
+    if (!std::isfinite(x)) return SapphireStatus::kNonFiniteInput;
+  }
+  for (std::size_t j = 0; j < z_.size(); ++j) z_[j] = state[j];
+  const bool in_range = update_outputs();
+  for (std::size_t i = 0; i < history_.size(); ++i) {
+    history_[i] = node_t_[sz(view_.surface_nodes[i])];
+    rate_[i] = 0.0;
+  }
+  return update_risk(in_range) ? SapphireStatus::kOk : SapphireStatus::kOutOfTableRange;
+}
+
 SapphireStatus SapphireRiskModel::set_ambient(std::span<const double> ambient_K) noexcept {
   if (status_ != SapphireStatus::kOk) return status_;
   if (ambient_K.size() != sz(kSapphireAmbientInputs)) return SapphireStatus::kSizeMismatch;
@@ -265,7 +283,8 @@ SapphireStatus SapphireRiskModel::set_ambient(std::span<const double> ambient_K)
   bool in_range = true;
   const std::size_t z0 = sz(view_.zone_count);
   for (std::size_t s = 0; s < ambient_K.size(); ++s) {
-    u_[z0 + s] = to_v(ambient_K[s], in_range) - view_.reference_temp_K;
+    const double tw = view_.film_wall_K[s] > 0.0 ? view_.film_wall_K[s] : ambient_K[s];
+    u_[z0 + s] = to_v(tw, in_range) + dv_dt(tw) * (ambient_K[s] - tw) - view_.reference_temp_K;
   }
   return in_range ? SapphireStatus::kOk : SapphireStatus::kOutOfTableRange;
 }

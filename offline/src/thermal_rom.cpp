@@ -124,9 +124,26 @@ Prepared prepare(const CylinderThermalFe& fe, const BoreZoneLayout& zones,
   validate_options(o);
   Prepared p;
   p.zone_of_node = bore_zone_map(fe, zones);
-  const int n_zones = zones.n_theta * zones.n_z;
-  p.sys = fe.linearise(o.reference_temp_K, p.zone_of_node, n_zones);
+  const int n_grid = zones.n_theta * zones.n_z;
+  const int n_zones = zone_input_count(zones);
+  p.sys = fe.linearise(o.reference_temp_K, p.zone_of_node, n_grid);
   const int n = fe.node_count();
+  if (n_zones > n_grid) {
+    // The pattern's load ∫ q N dA, normalised, by the FE's own face quadrature: the
+    // linearisation of a copy whose bore flux is the pattern.
+    const double scale = pattern_scale_W_per_m2(zones);
+    ThermalBcs b = fe.bcs();
+    b.inner.flux_node_W_per_m2 = zones.pattern_W_per_m2;
+    for (double& q : b.inner.flux_node_W_per_m2) q /= scale;
+    CylinderThermalFe copy = fe;
+    copy.set_bcs(std::move(b));
+    const std::vector<int> no_zones(p.zone_of_node.size(), -1);
+    const ThermalLinearSystem ps = copy.linearise(o.reference_temp_K, no_zones, 0);
+    Eigen::MatrixXd loads(n, n_zones);
+    loads << p.sys.zone_flux_load_m2, ps.flux_load_W;
+    p.sys.zone_flux_load_m2 = loads;
+    p.sys.zone_area_m2 = loads.colwise().sum().transpose();
+  }
   const SparseMatrix& c = p.sys.capacity_J_per_K;
   if (c.nonZeros() != n) {
     fail(
@@ -478,13 +495,16 @@ Layout make_layout(const CylinderThermalFe& fe, const BoreZoneLayout& zones,
   rom.reference_temp_K = o.reference_temp_K;
   rom.reference_conductivity_W_per_mK = fe.material().conductivity_W_per_mK(o.reference_temp_K);
   rom.transform_exponent = o.transform_exponent;
-  const int n_zones = zones.n_theta * zones.n_z;
+  const int n_zones = zone_input_count(zones);
   rom.zone_count = n_zones;
   rom.zone_area_m2 = p.sys.zone_area_m2;
   const auto& g = fe.geometry();
   const double dth = kTwoPi / g.n_theta, dz = g.length_m / g.n_z;
   rom.zone_bounds.resize(n_zones, 4);
   for (int z = 0; z < n_zones; ++z) rom.zone_bounds.row(z) << 1e300, -1e300, 1e300, -1e300;
+  if (n_zones > zones.n_theta * zones.n_z) {  // the pattern covers the whole bore
+    rom.zone_bounds.row(n_zones - 1) << 0.0, kTwoPi, 0.0, g.length_m;
+  }
   for (int j = 0; j <= g.n_z; ++j) {
     for (int i = 0; i < g.n_theta; ++i) {
       const int z = p.zone_of_node[static_cast<std::size_t>(j * g.n_theta + i)];
@@ -505,6 +525,21 @@ Layout make_layout(const CylinderThermalFe& fe, const BoreZoneLayout& zones,
   const ThermalBcs& bcs = fe.bcs();
   rom.ambient_K << bcs.inner.convection.ambient_K, bcs.outer.ambient_K, bcs.end_z0.ambient_K,
       bcs.end_zL.ambient_K;
+  rom.film_wall_K = rom.ambient_K;
+  if (!o.film_wall_temp_K.empty()) {
+    if (o.film_wall_temp_K.size() != static_cast<std::size_t>(kAmbientInputs)) {
+      fail("thermal_rom: film_wall_temp_K has " + std::to_string(o.film_wall_temp_K.size()) +
+           " values (accepted: none or 4 — inner, outer, end_z0, end_zL)");
+    }
+    for (int k = 0; k < kAmbientInputs; ++k) {
+      const double t = o.film_wall_temp_K[static_cast<std::size_t>(k)];
+      if (!(std::isfinite(t) && t > 0.0)) {
+        fail("thermal_rom: film_wall_temp_K[" + std::to_string(k) + "] = " + num(t) +
+             " (accepted: finite > 0 K)");
+      }
+      rom.film_wall_K[k] = t;
+    }
+  }
 
   for (int nd : outputs.surface_nodes) add_node_output(rom, index, fe, nd, "surface");
   if (outputs.wall_inner_nodes.size() != outputs.wall_outer_nodes.size()) {
@@ -662,6 +697,9 @@ Stage make_stage(const CylinderThermalFe& fe, const BoreZoneLayout& zones,
   }
   st.input_scale = Eigen::VectorXd::Constant(st.p.load.cols(), o.flux_scale_W_per_m2);
   st.input_scale.tail(kAmbientInputs).setConstant(kAmbientScale_K);
+  if (!zones.pattern_W_per_m2.empty()) {  // the pattern at its nominal value
+    st.input_scale[zones.n_theta * zones.n_z] = pattern_scale_W_per_m2(zones);
+  }
   if (balanced) {
     const Eigen::MatrixXd b = st.im_input * st.input_scale.asDiagonal();
     Eigen::MatrixXd c(st.im_node_rows.rows() + n_cam, st.im_node_rows.cols());
@@ -780,6 +818,16 @@ double hankel_tail(const Balancing& bal, int r) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
+int zone_input_count(const BoreZoneLayout& zones) {
+  return zones.n_theta * zones.n_z + (zones.pattern_W_per_m2.empty() ? 0 : 1);
+}
+
+double pattern_scale_W_per_m2(const BoreZoneLayout& zones) {
+  double big = 0.0;
+  for (double q : zones.pattern_W_per_m2) big = std::max(big, std::abs(q));
+  return big;
+}
+
 std::vector<int> bore_zone_map(const CylinderThermalFe& fe, const BoreZoneLayout& zones) {
   const auto& g = fe.geometry();
   if (zones.n_theta < 1 || zones.n_z < 1) {
@@ -793,6 +841,21 @@ std::vector<int> bore_zone_map(const CylinderThermalFe& fe, const BoreZoneLayout
   const double z_lo = zones.z_max_m > zones.z_min_m ? zones.z_min_m : 0.0;
   const double z_hi = zones.z_max_m > zones.z_min_m ? zones.z_max_m : g.length_m;
   std::vector<int> map(static_cast<std::size_t>(g.n_theta * (g.n_z + 1)), -1);
+  if (!zones.pattern_W_per_m2.empty()) {
+    if (zones.pattern_W_per_m2.size() != map.size()) {
+      fail("thermal_rom: zones.pattern_W_per_m2 has " +
+           std::to_string(zones.pattern_W_per_m2.size()) + " values (accepted: none or " +
+           std::to_string(map.size()) + ", one per bore node)");
+    }
+    for (double q : zones.pattern_W_per_m2) {
+      if (!std::isfinite(q)) fail("thermal_rom: zones.pattern_W_per_m2 holds " + num(q));
+    }
+    if (pattern_scale_W_per_m2(zones) == 0.0) {
+      fail(
+          "thermal_rom: zones.pattern_W_per_m2 is all zero (accepted: a non-zero pattern, or "
+          "none)");
+    }
+  }
   std::vector<int> count(static_cast<std::size_t>(zones.n_theta * zones.n_z), 0);
   for (int j = 0; j <= g.n_z; ++j) {
     const int row = axial_row(fe.node_z_m(j), z_lo, z_hi, zones.n_z);
@@ -888,7 +951,7 @@ ThermalRom build_thermal_rom(const CylinderThermalFe& fe, const BoreZoneLayout& 
     const Eigen::MatrixXd y = step_responses(st.im_node_rows * red.field, red.a,
                                              red.b * st.input_scale.asDiagonal(), times);
     table.push_back(RomOrderError{
-        r, step_error(y, y_ref, st.layout.rom.zone_count, times, options.error_window_s),
+        r, step_error(y, y_ref, zones.n_theta * zones.n_z, times, options.error_window_s),
         hankel_tail(st.bal, r)});
     if (table.back().step_error <= options.error_target) {
       chosen = r;
@@ -918,11 +981,25 @@ Eigen::VectorXd full_input(const ThermalRom& rom, const Eigen::VectorXd& zone_fl
   Eigen::VectorXd u(rom.zone_count + kAmbientInputs);
   u.head(rom.zone_count) = zone_flux_W_per_m2;
   for (int s = 0; s < kAmbientInputs; ++s) {
-    u[rom.zone_count + s] = rom_transform_K(rom, rom.ambient_K[s]) - rom.reference_temp_K;
+    u[rom.zone_count + s] = rom_ambient_input_K(rom, s, rom.ambient_K[s]);
   }
   return u;
 }
 }  // namespace
+
+double rom_ambient_input_K(const ThermalRom& rom, int surface, double ambient_K) {
+  if (surface < 0 || surface >= kAmbientInputs) {
+    fail("thermal_rom: surface " + std::to_string(surface) + " (accepted: 0 … 3)");
+  }
+  const double tw = rom.film_wall_K[surface];
+  // The table's slope in the cell of T_w, as the online kernel takes it.
+  const auto& t = rom.transform_V_K;
+  double c = std::floor((tw - rom.transform_t0_K) / rom.transform_dt_K);
+  c = std::clamp(c, 0.0, static_cast<double>(t.size() - 2));
+  const auto i = static_cast<Eigen::Index>(c);
+  const double slope = (t[i + 1] - t[i]) / rom.transform_dt_K;
+  return rom_transform_K(rom, tw) + slope * (ambient_K - tw) - rom.reference_temp_K;
+}
 
 Eigen::VectorXd rom_step(const ThermalRom& rom, const Eigen::VectorXd& state,
                          const Eigen::VectorXd& zone_flux_W_per_m2) {
@@ -1001,8 +1078,10 @@ ThermalRomOnline::ThermalRomOnline(const ThermalRom& rom, SapphireLimitsConfig l
   base_.transform_dt_K = rom.transform_dt_K;
   base_.inverse_v0_K = rom.inverse_v0_K;
   base_.inverse_dv_K = rom.inverse_dv_K;
-  for (int s = 0; s < kAmbientInputs; ++s)
+  for (int s = 0; s < kAmbientInputs; ++s) {
     base_.ambient_K[static_cast<std::size_t>(s)] = rom.ambient_K[s];
+    base_.film_wall_K[static_cast<std::size_t>(s)] = rom.film_wall_K[s];
+  }
   base_.limits = limits_.limits;
   transition_ = column_major(rom.transition);
   input_ = column_major(rom.input);

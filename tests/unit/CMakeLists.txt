@@ -45,6 +45,9 @@ ringguard_test(NAME test_thermal_stress LABELS unit
 ringguard_test(NAME test_thermal_rom LABELS unit
   SOURCES test_thermal_rom.cpp
   LIBS ringguard::offline)
+ringguard_test(NAME test_sapphire_model LABELS unit
+  SOURCES test_sapphire_model.cpp
+  LIBS ringguard::offline)
 ringguard_test(NAME test_sapphire_risk LABELS unit
   SOURCES test_sapphire_risk.cpp
   LIBS ringguard::models)

@@ -36,6 +36,7 @@
 
 #include "ringguard/models/kinematics.hpp"
 #include "ringguard/models/sapphire_risk.hpp"
+#include "ringguard/offline/sapphire_model.hpp"
 #include "ringguard/offline/thermal_fe.hpp"
 #include "ringguard/offline/thermal_rom.hpp"
 #include "rng.hpp"
@@ -83,7 +84,7 @@ TEST(ThermalRomLinearise, MatchesFeStepAndSteadyStateForConstantConductivity) {
   const CylinderGeometry g{kBoreRadius_m, kOuterRadius_m, kLength_m, 12, 6, 3};
   ThermalBcs bcs = engine_bcs();
   CylinderThermalFe fe(g, constant_material(30.0), bcs);
-  const BoreZoneLayout zones{4, 2, 0.3, 0.0, 0.0};
+  const BoreZoneLayout zones{4, 2, 0.3, 0.0, 0.0, {}};
   const std::vector<int> zmap = bore_zone_map(fe, zones);
   const ThermalLinearSystem sys = fe.linearise(333.15, zmap, 8);
   const int n = fe.node_count();
@@ -127,7 +128,7 @@ TEST(ThermalRom, FullOrderModelIsTheExactSolutionAndBackwardEulerConvergesToIt) 
   const CylinderGeometry g{kBoreRadius_m, kOuterRadius_m, kLength_m, 8, 4, 2};  // 120 nodes
   ThermalBcs bcs = engine_bcs();
   CylinderThermalFe fe(g, constant_material(30.0), bcs);
-  const BoreZoneLayout zones{2, 2, 0.0, 0.0, 0.0};
+  const BoreZoneLayout zones{2, 2, 0.0, 0.0, 0.0, {}};
   ThermalRomOptions opt;
   opt.reference_temp_K = 333.15;
   opt.transform_exponent = 0.0;  // constant k: V = T exactly
@@ -186,7 +187,7 @@ TEST(ThermalRom, ReducedSteadyStateEqualsFeSteadyState) {
   const CylinderGeometry g{kBoreRadius_m, kOuterRadius_m, kLength_m, 12, 10, 3};  // 528 nodes
   ThermalBcs bcs = engine_bcs();
   CylinderThermalFe fe(g, constant_material(34.0), bcs);
-  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0};
+  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0, {}};
   ThermalRomOptions opt;
   opt.transform_exponent = 0.0;
   const ThermalRom rom =
@@ -232,7 +233,7 @@ TEST(ThermalRom, TransformMatchesClosedFormForPiecewiseLinearConductivity) {
   opt.transform_exponent = 1.0;
   CameraLayout cam{2, 1, 0.0, 0.0, 0.0, 0.0, false};
   const ThermalRom rom = build_thermal_rom_with_order(
-      fe, {2, 2, 0.0, 0.0, 0.0}, bore_monitoring_outputs(fe, 0.0, 0.0, 1, 1, cam), opt, 0);
+      fe, {2, 2, 0.0, 0.0, 0.0, {}}, bore_monitoring_outputs(fe, 0.0, 0.0, 1, 1, cam), opt, 0);
   // k linear between 273.15 (46), 373.15 (25), 673.15 K (12.6): V − T_ref = ∫ k/k_ref.
   const auto k = [](double t) {
     if (t <= 373.15) return 46.0 + (25.0 - 46.0) * (t - 273.15) / 100.0;
@@ -366,13 +367,21 @@ TEST(ThermalRom, ReducedModelFollowsNonlinearFeOnMovingRing) {
   ThermalSolverOptions fe_opt;
   fe_opt.picard_tolerance_K = 1e-7;
   CylinderThermalFe fe(g, sapphire_material(), bcs, fe_opt);
-  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0};
+  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0, {}};
   const std::vector<int> zmap = bore_zone_map(fe, zones);
   ThermalRomOutputs outs = bore_monitoring_outputs(fe, 0.0, 0.0, 1, 1, full_camera());
-  std::vector<std::array<int, 2>> points;
-  for (int i = 0; i < 12; i += 2) points.push_back({i, 5});
-  points.push_back({4, 2});  // under the scuffing spot (θ = 2 rad) near TDC
-  outs.stress = hoop_stress_map(fe, points);
+  // Stress outputs from the thermo-elastic FE (thermal_stress.hpp) on the same mesh: bore and
+  // outer surface at mid-length round the bore, and under the scuffing spot (θ = 2 rad) near
+  // TDC, where the bore is in compression and the outside in tension.
+  const CylinderThermalStress stress_fe(g);
+  std::vector<StressPoint> points;
+  for (int i = 0; i < 12; i += 2) {
+    points.push_back({i, 5, false});
+    points.push_back({i, 5, true});
+  }
+  points.push_back({4, 2, false});
+  points.push_back({4, 2, true});
+  outs.stress = cylinder_stress_outputs(fe, stress_fe, points);
 
   const double t0_K = 333.15;
   // T_ref in the middle of the band the test covers (T0 … T0 + 40 K): the transform is
@@ -562,8 +571,9 @@ TEST(ThermalRomKalman, DoublingSolvesTheRiccatiEquation) {
   const CylinderGeometry g{kBoreRadius_m, kOuterRadius_m, kLength_m, 12, 10, 3};
   const CylinderThermalFe fe(g, sapphire_material(), engine_bcs());
   ThermalRomOptions opt;
-  const ThermalRom rom = build_thermal_rom(
-      fe, {4, 3, 0.0, 0.0, 0.0}, bore_monitoring_outputs(fe, 0.0, 0.0, 1, 1, full_camera()), opt);
+  const ThermalRom rom =
+      build_thermal_rom(fe, {4, 3, 0.0, 0.0, 0.0, {}},
+                        bore_monitoring_outputs(fe, 0.0, 0.0, 1, 1, full_camera()), opt);
   const auto [a_cam, b_cam] = [&] {
     Eigen::MatrixXd aug =
         Eigen::MatrixXd::Zero(rom.order + rom.zone_count + 4, rom.order + rom.zone_count + 4);
@@ -613,7 +623,7 @@ TEST(ThermalRomKalman, CameraCorrectionConvergesFromAWrongInitialState) {
   const CylinderGeometry g{kBoreRadius_m, kOuterRadius_m, kLength_m, 12, 10, 3};
   ThermalBcs bcs = engine_bcs();
   CylinderThermalFe fe(g, sapphire_material(), bcs);
-  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0};
+  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0, {}};
   const std::vector<int> zmap = bore_zone_map(fe, zones);
   ThermalRomOptions opt;
   opt.reference_temp_K = 348.15;
@@ -720,7 +730,7 @@ TEST(ThermalRomKalman, CameraCorrectionConvergesFromAWrongInitialState) {
 TEST(ThermalRom, OnlineModelStepsAsTheOfflineModel) {
   const CylinderGeometry g{kBoreRadius_m, kOuterRadius_m, kLength_m, 12, 10, 3};
   const CylinderThermalFe fe(g, sapphire_material(), engine_bcs());
-  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0};
+  const BoreZoneLayout zones{4, 3, 0.0, 0.0, 0.0, {}};
   ThermalRomOutputs outs = bore_monitoring_outputs(fe, 0.0, 0.0, 2, 1, full_camera());
   outs.stress = hoop_stress_map(fe, {{0, 4}, {6, 8}});
   const ThermalRom rom = build_thermal_rom(fe, zones, outs, ThermalRomOptions{});
@@ -766,7 +776,7 @@ TEST(ThermalRom, RejectsBadInput) {
   const CylinderThermalFe fe(g, sapphire_material(), engine_bcs());
   const ThermalRomOutputs outs =
       bore_monitoring_outputs(fe, 0.0, 0.0, 1, 1, {2, 1, 0, 0, 0, 0, false});
-  const BoreZoneLayout zones{2, 2, 0.0, 0.0, 0.0};
+  const BoreZoneLayout zones{2, 2, 0.0, 0.0, 0.0, {}};
   const auto with = [&](auto edit) {
     ThermalRomOptions o;
     edit(o);
@@ -785,8 +795,12 @@ TEST(ThermalRom, RejectsBadInput) {
                    o.krylov_shifts_per_s = {0.0, -1.0};
                  }),
                  "krylov_shifts_per_s[1]");
-  expect_invalid([&] { (void)bore_zone_map(fe, {20, 1, 0.0, 0.0, 0.0}); }, "contains no bore node");
-  expect_invalid([&] { (void)bore_zone_map(fe, {0, 1, 0.0, 0.0, 0.0}); }, "n_theta");
+  expect_invalid(
+      [&] {
+        (void)bore_zone_map(fe, {20, 1, 0.0, 0.0, 0.0, {}});
+      },
+      "contains no bore node");
+  expect_invalid([&] { (void)bore_zone_map(fe, {0, 1, 0.0, 0.0, 0.0, {}}); }, "n_theta");
   ThermalRomOutputs bad = outs;
   bad.surface_nodes.push_back(fe.node_count());
   expect_invalid(

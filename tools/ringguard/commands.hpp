@@ -11,6 +11,7 @@ void add_kinematics(CLI::App& app, int& exit_code);
 void add_contact(CLI::App& app, int& exit_code);
 void add_section(CLI::App& app, int& exit_code);
 void add_cycle(CLI::App& app, int& exit_code);
+void add_thermal(CLI::App& app, int& exit_code);
 void add_plot(CLI::App& app, int& exit_code);
 
 }  // namespace ringguard::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   ringguard::cli::add_contact(app, exit_code);
   ringguard::cli::add_section(app, exit_code);
   ringguard::cli::add_cycle(app, exit_code);
+  ringguard::cli::add_thermal(app, exit_code);
   ringguard::cli::add_plot(app, exit_code);
   try {
     app.parse(argc, argv);

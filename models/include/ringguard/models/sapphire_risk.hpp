@@ -108,6 +108,10 @@ struct SapphireRomView {
   double inverse_dv_K{0.0};
   std::span<const double> inverse_T_K;                     ///< ≥ 2 points, increasing
   std::array<double, kSapphireAmbientInputs> ambient_K{};  ///< default film temperatures (K)
+  /// Wall temperature T_w per surface about which the film law is linearised (K, ≥ 0; 0:
+  /// T_w = the film temperature itself): ambient input V(T_w) + V'(T_w)(T∞ − T_w) − T_ref
+  /// (offline::ThermalRomOptions::film_wall_temp_K explains why).
+  std::array<double, kSapphireAmbientInputs> film_wall_K{};
   SapphireRiskLimits limits;
 };
 
@@ -175,6 +179,11 @@ class SapphireRiskModel {
 
   /// Uniform field at temp_K (finite, > 0): state, outputs and heating-rate history reset.
   SapphireStatus reset(double temp_K) noexcept;
+
+  /// Sets the state (order values, finite), e.g. a steady state computed offline or one
+  /// restored after a restart; outputs and risk updated, heating-rate history reset to the
+  /// new temperatures (rate 0). kSizeMismatch / kNonFiniteInput leave everything alone.
+  SapphireStatus set_state(std::span<const double> state) noexcept;
 
   /// Film temperatures (K), 4 values (inner, outer, end z = 0, end z = L), finite, > 0.
   SapphireStatus set_ambient(std::span<const double> ambient_K) noexcept;

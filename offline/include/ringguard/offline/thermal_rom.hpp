@@ -112,7 +112,19 @@ struct BoreZoneLayout {
   double theta_start_rad{0.0};  ///< θ0 (rad), finite
   double z_min_m{0.0};          ///< lower axial bound (m), < z_max_m (may be < 0)
   double z_max_m{0.0};          ///< upper axial bound (m); ≤ z_min_m: the full length [0, L]
+  /// Optional extra input for a load of known shape (the gas side's axial variation, whose
+  /// step-wise projection onto zones would be coarse): a flux per bore node (W/m², index
+  /// j_z·n_theta + i_theta; empty: none). It becomes one more input "zone", the last (index
+  /// n_theta·n_z), over the whole bore, with the pattern normalised to max |q| = 1: input
+  /// value × pattern / max |pattern| is the flux, so the input max |pattern| (W/m²)
+  /// reproduces the pattern exactly. Not all zero; finite.
+  std::vector<double> pattern_W_per_m2;
 };
+
+/// Input count of a layout: n_theta·n_z, + 1 with a pattern.
+int zone_input_count(const BoreZoneLayout& zones);
+/// max |pattern| (W/m²): the pattern input that reproduces it (0 without a pattern).
+double pattern_scale_W_per_m2(const BoreZoneLayout& zones);
 
 /// Zone of every bore node (index j_z·n_theta + i_theta; −1 = none) for fe's mesh.
 std::vector<int> bore_zone_map(const CylinderThermalFe& fe, const BoreZoneLayout& zones);
@@ -175,12 +187,21 @@ struct ThermalRomOptions {
   /// Krylov shifts s (1/s), ≥ 0, distinct; 0 (the steady state) is always included.
   std::vector<double> krylov_shifts_per_s{0.0, 0.01, 0.03, 0.1,   0.3,  1.0,
                                           3.0, 10.0, 30.0, 100.0, 300.0};
-  double krylov_tolerance{1e-10};      ///< deflation: directions below this × the largest dropped
-  int full_node_limit{400};            ///< N ≤ this: the intermediate model is the full system
-  double flux_scale_W_per_m2{1e4};     ///< typical zone flux, weights the inputs in balancing
-  double transform_min_K{200.0};       ///< transform tables span [min, max] (K), with
-  double transform_max_K{1200.0};      ///< linear extrapolation outside (flagged online)
-  double transform_spacing_K{0.25};    ///< table spacing in T and in V (K)
+  double krylov_tolerance{1e-10};    ///< deflation: directions below this × the largest dropped
+  int full_node_limit{400};          ///< N ≤ this: the intermediate model is the full system
+  double flux_scale_W_per_m2{1e4};   ///< typical zone flux, weights the inputs in balancing
+  double transform_min_K{200.0};     ///< transform tables span [min, max] (K), with
+  double transform_max_K{1200.0};    ///< linear extrapolation outside (flagged online)
+  double transform_spacing_K{0.25};  ///< table spacing in T and in V (K)
+  /// Wall temperature per surface (inner, outer, end_z0, end_zL; K, > 0) about which each
+  /// film law h·(T − T∞) is linearised in V: the ambient input is
+  ///     u_s = V(T_w) + V'(T_w)·(T∞ − T_w) − T_ref,
+  /// so the film flux h·(V − V(T_w) − V'(T_w)(T∞ − T_w)) is exact (to first order) while
+  /// the wall is near T_w, however far T∞ is (a 500 K gas on a 330 K bore: V(T∞) instead
+  /// would understate the gas heat by ≈ 15 %); with T_w = T∞ it is V(T∞), exact at the
+  /// equilibrium T = T∞. Empty: T_w = T∞ on every surface. Set it to the steady wall
+  /// temperature of each surface at the design point.
+  std::vector<double> film_wall_temp_K;
   double stress_drop_tolerance{1e-6};  ///< stress correction entries below this × the row's
                                        ///< largest are dropped
   // Kalman
@@ -224,7 +245,9 @@ struct ThermalRom {
   Eigen::VectorXd zone_area_m2;  ///< effective area per zone (m²): flux × area = W
   Eigen::MatrixXd zone_bounds;   ///< zone_count × 4: θ_lo, θ_hi (rad), z_lo, z_hi (m)
                                  ///< of the node tributary region the zone covers
-  Eigen::Vector4d ambient_K{Eigen::Vector4d::Zero()};  ///< the bcs' T∞ per surface (K)
+  Eigen::Vector4d ambient_K{Eigen::Vector4d::Zero()};    ///< the bcs' T∞ per surface (K)
+  Eigen::Vector4d film_wall_K{Eigen::Vector4d::Zero()};  ///< T_w per surface (K), see
+                                                         ///< ThermalRomOptions::film_wall_temp_K
   // --- dynamics: z' = A z + B u (continuous), z⁺ = A_d z + B_d u (step Δt, exact ZOH)
   Eigen::MatrixXd system;          ///< A (1/s), order × order
   Eigen::MatrixXd input_rate;      ///< B, order × (zone_count + 4)
@@ -284,13 +307,17 @@ struct ThermalRom {
 struct ThermalRomDefaults {
   CylinderGeometry geometry{0.0455, 0.0555, 0.100, 24, 20, 4};
   ThermalBcs bcs;
-  BoreZoneLayout zones{8, 4, 0.0, 0.0, 0.0};
+  BoreZoneLayout zones{8, 4, 0.0, 0.0, 0.0, {}};
   int grid_stride{2};
   int wall_stride{1};
   CameraLayout camera{4, 4, 0.0, 0.0, 0.0, 0.0, false};
   ThermalRomOptions options;
 };
 ThermalRomDefaults optical_engine_thermal_rom_defaults();
+
+/// The ambient input of surface s (0 inner, 1 outer, 2 end_z0, 3 end_zL) for a film
+/// temperature ambient_K: V(T_w) + V'(T_w)(T∞ − T_w) − T_ref (K), V' the table's slope.
+double rom_ambient_input_K(const ThermalRom& rom, int surface, double ambient_K);
 
 /// V(T) on the transform grid: the forward and inverse tables of `rom` (K).
 double rom_transform_K(const ThermalRom& rom, double temp_K);
