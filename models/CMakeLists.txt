@@ -25,6 +25,9 @@ add_library(ringguard_models STATIC
   src/bore_film.cpp
   src/engine_config.cpp
   src/sapphire_risk.cpp
+  src/artefact_schema.cpp
+  src/artefact_checksum.cpp
+  src/artefact_views.cpp
 )
 add_library(ringguard::models ALIAS ringguard_models)
 target_include_directories(ringguard_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

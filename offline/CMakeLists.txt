@@ -12,6 +12,7 @@ add_library(ringguard_offline STATIC
   src/thermal_loads.cpp
   src/thermal_stress.cpp
   src/sapphire_model.cpp
+  src/artefact_writer.cpp
 )
 add_library(ringguard::offline ALIAS ringguard_offline)
 target_include_directories(ringguard_offline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

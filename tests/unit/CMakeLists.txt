@@ -51,3 +51,11 @@ ringguard_test(NAME test_sapphire_model LABELS unit
 ringguard_test(NAME test_sapphire_risk LABELS unit
   SOURCES test_sapphire_risk.cpp
   LIBS ringguard::models)
+# The artefact container (issue 6): schema, writer and loader; the test damages files with
+# the HDF5 C API.
+find_package(HDF5 REQUIRED COMPONENTS C)
+ringguard_test(NAME test_artefact LABELS unit
+  SOURCES test_artefact.cpp
+  LIBS ringguard::rt ringguard::offline ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+target_include_directories(test_artefact PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(test_artefact PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
