@@ -25,6 +25,8 @@ add_library(ringguard_models STATIC
   src/bore_film.cpp
   src/engine_config.cpp
   src/sapphire_risk.cpp
+  src/ring_tables.cpp
+  src/ring_estimator.cpp
   src/artefact_schema.cpp
   src/artefact_checksum.cpp
   src/artefact_views.cpp

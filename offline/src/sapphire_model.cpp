@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "ringguard/models/kinematics.hpp"
 #include "ringguard/offline/h5_writer.hpp"
 
 namespace ringguard::offline {
@@ -136,6 +137,14 @@ SapphireModelSetup sapphire_model_setup(const models::EngineConfig& cfg, const G
   s.bcs = sapphire_thermal_bcs(cfg, gas, {});
   s.gas_flux_W_per_m2 = s.bcs.inner.flux_node_W_per_m2;
   s.zones = options.zones;
+  if (options.zones_on_ring_band && !(s.zones.z_max_m > s.zones.z_min_m)) {
+    // Friction heat lands only where the ring runs: the rows span its swept band (mesh z).
+    const models::CrankGeometry crank{cfg.geometry.crank_radius_m(), cfg.geometry.conrod_m,
+                                      cfg.geometry.pin_offset_m};
+    const double top = cfg.geometry.top_ring_tdc_z_m - cfg.sapphire.top_end_z_m;
+    s.zones.z_min_m = top;
+    s.zones.z_max_m = top + models::stroke_m(crank) + cfg.ring.axial_width_m;
+  }
   // The gas side's axial variation as the pattern input (a motored engine's T̄(z) is not
   // uniform: low positions see the gas only around BDC, when it is cool).
   s.zones.pattern_W_per_m2.clear();
@@ -306,10 +315,8 @@ std::vector<double> surface_layer(const CylinderThermalFe& fe, const Eigen::Vect
 
 }  // namespace
 
-ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
-                                           const CycleResult& cycle, const SapphireModel& m,
-                                           const ThermalScenarioOptions& o,
-                                           const std::function<void(int, int)>& progress) {
+void check_thermal_scenario(const models::EngineConfig& cfg, double rom_step_s,
+                            const ThermalScenarioOptions& o) {
   if (!(std::isfinite(o.duration_s) && o.duration_s > 0.0)) {
     fail("thermal scenario: duration_s = " + num(o.duration_s) + " (accepted: finite > 0 s)");
   }
@@ -331,12 +338,23 @@ ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
          " (accepted: a whole number ≥ 1 of output_interval_s = " + num(o.output_interval_s) +
          " s)");
   }
-  const double rom_steps_d = o.output_interval_s / m.rom.step_s;
+  const double rom_steps_d = o.output_interval_s / rom_step_s;
   const int rom_steps = static_cast<int>(std::lround(rom_steps_d));
   if (rom_steps < 1 || std::abs(rom_steps_d - rom_steps) > 1e-9 * rom_steps_d) {
     fail("thermal scenario: output_interval_s = " + num(o.output_interval_s) +
-         " (accepted: a whole number of the reduced model's step " + num(m.rom.step_s) + " s)");
+         " (accepted: a whole number of the reduced model's step " + num(rom_step_s) + " s)");
   }
+}
+
+ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
+                                           const CycleResult& cycle, const SapphireModel& m,
+                                           const ThermalScenarioOptions& o,
+                                           const std::function<void(int, int)>& progress) {
+  check_thermal_scenario(cfg, m.rom.step_s, o);
+  const double dt = cfg.sapphire.thermal_time_step_s;
+  const int steps_per_out = static_cast<int>(std::lround(o.output_interval_s / dt));
+  const int outputs_n = static_cast<int>(std::lround(o.duration_s / o.output_interval_s));
+  const int rom_steps = static_cast<int>(std::lround(o.output_interval_s / m.rom.step_s));
 
   ThermalScenarioResult r;
   const CylinderGeometry& g = m.fe->geometry();

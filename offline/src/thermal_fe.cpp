@@ -1,6 +1,8 @@
 // Heat conduction in the hollow-cylinder wall: see thermal_fe.hpp for the formulation.
 #include "ringguard/offline/thermal_fe.hpp"
 
+#include <Eigen/IterativeLinearSolvers>
+
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -339,6 +341,14 @@ void check_size(const Eigen::VectorXd& v, int n, const char* name) {
   }
 }
 
+// Transient steps: the capacity term C/Δt makes the matrix well conditioned, so conjugate
+// gradients with an incomplete-Cholesky preconditioner, started from the previous iterate,
+// reach a relative residual of 1e-13 in tens of iterations — against seconds for a sparse
+// direct factorisation on a 20 000-node mesh (measured: `ringguard thermal` on the optical
+// engine's 72 × 60 × 4 mesh). A solve that does not converge falls back to the direct one.
+Eigen::VectorXd solve_spd_iterative(const SparseMatrix& a, const Eigen::VectorXd& b,
+                                    const Eigen::VectorXd& guess);
+
 Eigen::VectorXd solve_spd(const SparseMatrix& a, const Eigen::VectorXd& b) {
   Eigen::SimplicialLDLT<SparseMatrix> ldlt(a);
   if (ldlt.info() != Eigen::Success) {
@@ -347,11 +357,26 @@ Eigen::VectorXd solve_spd(const SparseMatrix& a, const Eigen::VectorXd& b) {
   return ldlt.solve(b);
 }
 
+Eigen::VectorXd solve_spd_iterative(const SparseMatrix& a, const Eigen::VectorXd& b,
+                                    const Eigen::VectorXd& guess) {
+  Eigen::ConjugateGradient<SparseMatrix, Eigen::Lower | Eigen::Upper,
+                           Eigen::IncompleteCholesky<double>>
+      cg;
+  cg.setTolerance(1e-13);
+  cg.setMaxIterations(2000);
+  cg.compute(a);
+  if (cg.info() == Eigen::Success) {
+    Eigen::VectorXd x = cg.solveWithGuess(b, guess);
+    if (cg.info() == Eigen::Success && x.allFinite()) return x;
+  }
+  return solve_spd(a, b);
+}
+
 // Picard iteration on the temperature dependence of the properties: `build(t, trip, rhs)`
 // assembles the linear system at the iterate t; solve, repeat until max |ΔT| ≤ tolerance.
 template <class Build>
 Eigen::VectorXd picard(const ThermalSolverOptions& o, int n, const Eigen::VectorXd& start,
-                       ThermalSolveReport* report, Build&& build) {
+                       ThermalSolveReport* report, bool transient, Build&& build) {
   Eigen::VectorXd t = start;
   ThermalSolveReport rep;
   Triplets trip;
@@ -360,7 +385,7 @@ Eigen::VectorXd picard(const ThermalSolverOptions& o, int n, const Eigen::Vector
     build(t, trip, rhs);
     SparseMatrix a(n, n);
     a.setFromTriplets(trip.begin(), trip.end());
-    const Eigen::VectorXd t_new = solve_spd(a, rhs);
+    const Eigen::VectorXd t_new = transient ? solve_spd_iterative(a, rhs, t) : solve_spd(a, rhs);
     rep.iterations = it + 1;
     rep.last_change_K = (t_new - t).cwiseAbs().maxCoeff();
     t = t_new;
@@ -397,7 +422,7 @@ Eigen::VectorXd CylinderThermalFe::solve_steady(const Eigen::VectorXd& initial_g
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   as.surfaces(h_trip, f);
 
-  return picard(options_, n, initial_guess_K, report,
+  return picard(options_, n, initial_guess_K, report, false,
                 [&](const Eigen::VectorXd& t, Triplets& trip, Eigen::VectorXd& rhs) {
                   trip = h_trip;
                   as.volume(t, &trip, nullptr, false, nullptr);
@@ -421,7 +446,7 @@ Eigen::VectorXd CylinderThermalFe::step(const Eigen::VectorXd& temps_K, double d
   Eigen::VectorXd f = Eigen::VectorXd::Zero(n);
   as.surfaces(h_trip, f);
 
-  return picard(options_, n, temps_K, report,
+  return picard(options_, n, temps_K, report, true,
                 [&](const Eigen::VectorXd& t, Triplets& trip, Eigen::VectorXd& rhs) {
                   trip = h_trip;
                   Triplets c_trip;

@@ -18,5 +18,14 @@ ringguard_warnings(ringguard_bench_cycle)
 # The online sapphire thermal step + risk index at the default order and grid (its setup
 # builds the reduced model offline, hence ringguard::offline).
 add_executable(ringguard_bench_sapphire_risk bench_sapphire_risk.cpp)
-target_link_libraries(ringguard_bench_sapphire_risk PRIVATE ringguard::offline benchmark::benchmark_main)
+target_link_libraries(ringguard_bench_sapphire_risk PRIVATE ringguard::offline ringguard::config
+                                                            benchmark::benchmark_main)
+target_compile_definitions(ringguard_bench_sapphire_risk PRIVATE
+                           RINGGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ringguard_warnings(ringguard_bench_sapphire_risk)
+
+# One reduced ring-estimator step, 91 nodes with bore state (issue 6: median ≤ 10 µs,
+# p99.9 ≤ 25 µs); the table setup runs the generator, hence ringguard::offline.
+add_executable(ringguard_bench_ring_estimator bench_ring_estimator.cpp)
+target_link_libraries(ringguard_bench_ring_estimator PRIVATE ringguard::offline benchmark::benchmark_main)
+ringguard_warnings(ringguard_bench_ring_estimator)

@@ -16,3 +16,7 @@ add_test(NAME plot.script
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot.py
           ${PROJECT_SOURCE_DIR}/tools/plot/ringguard_plot.py)
 set_tests_properties(cli.cycle plot.script PROPERTIES LABELS integration)
+add_test(NAME cli.thermal
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_thermal.py $<TARGET_FILE:ringguard>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.thermal PROPERTIES LABELS integration)

@@ -59,3 +59,11 @@ ringguard_test(NAME test_artefact LABELS unit
   LIBS ringguard::rt ringguard::offline ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(test_artefact PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_artefact PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
+# Ring tables + reduced estimator (issue 6): tables vs direct section solves, closed-form
+# squeeze, no-allocation; and the estimator's accuracy against the full cycle solve (slow).
+ringguard_test(NAME test_ring_tables LABELS unit
+  SOURCES test_ring_tables.cpp
+  LIBS ringguard::offline)
+ringguard_test(NAME test_ring_estimator LABELS slow
+  SOURCES test_ring_estimator.cpp
+  LIBS ringguard::offline)

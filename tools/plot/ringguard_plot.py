@@ -1,7 +1,8 @@
 #!/usr/bin/python3
-"""Plot the HDF5 result of `ringguard cycle` (schema ringguard.cycle/1).
+"""Plot the HDF5 result of `ringguard cycle` (schema ringguard.cycle/1) or of
+`ringguard thermal` (schema ringguard.thermal/1: four figures, see thermal_plot.py).
 
-Writes five figures into the output directory:
+For a cycle result, writes five figures into the output directory:
 
   film_vs_crank      minimum film thickness vs crank angle (min/mean/max over the ring nodes)
   film_around_ring   h_min around the ring at one crank angle (--crank-deg)
@@ -16,6 +17,9 @@ exit with status 2.
 import argparse
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import thermal_plot  # noqa: E402 - figures of `ringguard thermal` files, same folder
 
 SCHEMA = "ringguard.cycle/1"
 PROG = "ringguard_plot"
@@ -62,7 +66,9 @@ def parse_args(argv):
         prog="ringguard_plot.py",
         description="Plot the HDF5 result of `ringguard cycle` (schema %s): "
                     "film_vs_crank, film_around_ring, regime_map, bore_wear_map and "
-                    "bore_film_trr, one file each in OUTDIR. Prints one line per written file. "
+                    "bore_film_trr, one file each in OUTDIR; or of `ringguard thermal` "
+                    "(ringguard.thermal/1): thermal_history, thermal_bore_map, "
+                    "thermal_wall_map, thermal_stress_map. Prints one line per written file. "
                     "Errors (missing file, not a ringguard cycle file, missing dataset) print "
                     "one line on stderr and exit 2." % SCHEMA)
     p.add_argument("result", help="result file written by `ringguard cycle` (HDF5)")
@@ -86,6 +92,18 @@ def _text(v):
     if hasattr(v, "shape") and getattr(v, "shape", ()) != () and len(v) == 1:
         return _text(v[0])
     return str(v)
+
+
+def file_schema(path):
+    """The root `schema` attribute of an HDF5 file, or None (load() reports why)."""
+    import h5py
+    try:
+        if not (os.path.isfile(path) and h5py.is_hdf5(path)):
+            return None
+        with h5py.File(path, "r") as f:
+            return _text(f.attrs["schema"]) if "schema" in f.attrs else None
+    except OSError:
+        return None
 
 
 def load(path):
@@ -524,6 +542,9 @@ def run(args):
         raise PlotError(f"--crank-deg {args.crank_deg:g}: out of range (accepted: 0 to 720 deg)")
     if not (10.0 <= args.dpi <= 1200.0):
         raise PlotError(f"--dpi {args.dpi:g}: out of range (accepted: 10 to 1200)")
+    if file_schema(args.result) == thermal_plot.SCHEMA:
+        thermal_plot.run(args, PlotError, _text)
+        return
     attrs, d = load(args.result)
 
     import matplotlib

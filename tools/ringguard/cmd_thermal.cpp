@@ -120,13 +120,9 @@ int run_thermal(const ThermalOptions& o) {
   int stage = 2;  // exit code for a failure: 2 while inputs are checked, 4 once solving
   try {
     // Options first (cheap), so that a bad --interval does not wait for the solves.
-    if (!(std::isfinite(so.duration_s) && so.duration_s > 0.0) ||
-        !(std::isfinite(so.output_interval_s) && so.output_interval_s > 0.0) ||
-        !(std::isfinite(so.friction_scale) && so.friction_scale >= 0.0)) {
-      throw std::invalid_argument("--duration and --interval must be > 0 s, --friction-scale ≥ 0");
-    }
     gas = offline::gas_side_cycle(cfg);
     offline::SapphireModelSetup setup = offline::sapphire_model_setup(cfg, gas);
+    offline::check_thermal_scenario(cfg, setup.rom.step_s, so);
     stage = 4;
     Progress cyc(!o.quiet, "cycle solve (ring friction heat)");
     cycle = offline::run_cycles(cfg, [&cyc](const offline::CycleProgress& p) {

@@ -83,9 +83,14 @@ Eigen::VectorXd zone_mean_flux_W_per_m2(const CylinderThermalFe& fe,
 
 /// What is not in the configuration. Assumptions, stated with their reason.
 struct SapphireModelOptions {
-  /// Heat-input zones over the full length: 8 × 6 (45°, 20 mm on the 120 mm cylinder) —
-  /// the ring's cycle-mean heat varies slowly round the bore and along the stroke.
-  BoreZoneLayout zones{8, 6, 0.0, 0.0, 0.0, {}};
+  /// Heat-input zones: 8 × 6 (45° × 15 mm on the optical engine's 91 mm ring band) — the
+  /// ring's cycle-mean heat varies slowly round the bore; along the stroke it peaks near the
+  /// dead centres, which the rows resolve only coarsely (`ringguard thermal` reports the
+  /// projection error separately).
+  BoreZoneLayout zones{8, 4, 0.0, 0.0, 0.0, {}};
+  /// Rows over the ring's swept band (mesh z from the ring's top edge at TDC to its bottom
+  /// edge at BDC) unless zones gives its own z range; false: the whole length.
+  bool zones_on_ring_band{true};
   /// Monitoring grid: every grid_stride-th bore node in θ and z (4 on the 72 × 60 mesh:
   /// 20° × 8 mm); through-wall pairs and stress points at every wall_stride-th grid point.
   int grid_stride{4};
@@ -186,6 +191,13 @@ struct ThermalScenarioResult {
   // ROM outputs at the end, per stress point: principal stress FE and ROM.
   std::vector<double> point_fe_principal_Pa, point_rom_principal_Pa;
 };
+
+/// Checks the options against cfg and the reduced model's step (s): durations finite and
+/// > 0, output_interval_s a whole number of sapphire.thermal_time_step_s and of rom_step_s,
+/// duration_s a whole number of output_interval_s, friction_scale finite ≥ 0. Throws
+/// std::invalid_argument naming the value and what is accepted.
+void check_thermal_scenario(const models::EngineConfig& cfg, double rom_step_s,
+                            const ThermalScenarioOptions& options);
 
 /// Runs the scenario of the file comment. `cycle` is a cycle solve of the same cfg.
 /// `progress(done, total)` (may be empty) after each FE step.

@@ -25,7 +25,10 @@
 // the T-dependent k and ρc within each step. C is the row-sum lumped capacity matrix by
 // default (positive, no spurious under/overshoot at short times); the consistent matrix is
 // an option. Steady state: K(T) T = F by Picard iteration (k at the previous iterate).
-// Linear solves: Eigen::SimplicialLDLT on the symmetric positive definite matrix.
+// Linear solves (the matrix is symmetric positive definite): Eigen::SimplicialLDLT for the
+// steady state; for transient steps conjugate gradients with an incomplete-Cholesky
+// preconditioner from the previous iterate to a relative residual of 1e-13 (the capacity
+// term keeps them well conditioned; 2000 iterations at most, then the direct solve).
 //
 // Node numbering: node(i_theta, j_z, k_r) = (k_r·(n_z+1) + j_z)·n_theta + i_theta, so the
 // first n_theta·(n_z+1) nodes are the inner-bore surface nodes in the order the per-node

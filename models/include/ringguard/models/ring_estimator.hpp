@@ -1,0 +1,246 @@
+// The reduced top-ring estimator the real-time loop steps (ARCHITECTURE.md "Estimator";
+// issue 6). Per step, for the N ring nodes (91 on the optical engine):
+//
+//  1. kinematics (kinematics.hpp) and loads: F_R = (p_back − p_amb + p_e)·b (eq. 16), the
+//     cylinder gauge at the top edge, below_ring_factor × it at the bottom edge;
+//  2. the bore film (§4.3): the ring's top edge moves to z(θ); downstrokes deposit the film the
+//     ring left behind on the cells they uncover, upstrokes pick up the cells they cover and
+//     read the supply h̄_i from the exposed cell just above the top edge (or a measured
+//     supply); exposed cells evaporate at the rate of their local bore temperature (eq. 23) —
+//     evaluated lazily (a cell stores film, time and rate; the film at time t is
+//     max(f − ṁ(t − t_f), 0), exactly the full solve's per-step max(f − ṁΔt, 0) repeated),
+//     so the step touches only the cells the ring crosses;
+//  3. the film by the load balance with the squeeze term, implicit (backward Euler,
+//     ḣ = (h − h_prev)/Δt), eq. (15) per node, coupled through the ring (eqs. 15–17):
+//         h_i = d_i − [C(F_R − F_L(h))]_i − t₀ − t_x cos φ_i − t_y sin φ_i,
+//         Σ (F_R − F_L)·{1, cos φ, sin φ} = 0,
+//     with F_L = F_h + F_a from the ring tables (ring_tables.hpp). C is the ring's bending
+//     compliance with the rigid modes projected out (P C P, P = I − Q, Q the projector on
+//     span{1, cos φ, sin φ}). Eliminating (t₀, t_x, t_y): P(h − d) = −C(F_R − F_L) and
+//     Q(F_R − F_L) = 0, i.e. with the ring's bending stiffness S = C⁺ = (C + Q)⁻¹ − Q,
+//         G(h) = F_L(h) − F_R − S(h − d) = 0.                                  (*)
+//     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + [S(h_p − d)]_i
+//     with the ring's elastic reaction frozen at the last step's films h_p (exact for the
+//     local nonlinearity: squeeze, starvation, the σ branch, the detachment jump), then
+//     (b) coupled Newton iterations on (*) with Jacobian −(K + S), K = diag(−dF_L/dh),
+//     solved by preconditioned conjugate gradients with the modal preconditioner
+//     V diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform
+//     film stiffness, and a backtracking line search on max|G_i|/F_R. Cost per coupled
+//     iteration: N section evaluations and one S·x per trial, per CG iteration one S·x and
+//     two V products (N² each). Nodes at a detachment limit are held there (any load in
+//     the jump is an equilibrium, as in the section);
+//  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
+//     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
+//     on the bore cells under the face [z, z + b] and on the ring.
+//
+// The sapphire thermal sub-step (sapphire_risk.hpp) is composed by the caller: it takes
+// friction_power_W_per_m() (per node, W per m of circumference) after each step.
+//
+// Life cycle: RingEstimatorModel is const after construction (it holds the table views — the
+// artefact memory must outlive it — and the factorised ring stiffness); RingEstimator holds
+// the state and workspace, sized once. Construction allocates and validates (ok(), error());
+// step() is noexcept, performs no heap allocation, takes no locks, does no I/O.
+#pragma once
+
+#include <Eigen/Dense>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ringguard/models/kinematics.hpp"
+#include "ringguard/models/ring_section.hpp"
+#include "ringguard/models/ring_tables.hpp"
+#include "ringguard/models/wear.hpp"
+
+namespace ringguard::models {
+
+/// Geometry and constants of one engine's ring, as plain values (artefact "engine geometry").
+struct RingEstimatorGeometry {
+  int nodes{91};                    ///< N ring nodes, node i at φ_i = 2πi/N from the thrust side
+  CrankGeometry crank{};            ///< slider-crank (kinematics.hpp)
+  double top_ring_tdc_z_m{0.005};   ///< ring top edge at TDC, z down from the deck (m)
+  double ring_width_m{1.2e-3};      ///< b (m)
+  double elastic_pressure_Pa{0.0};  ///< p_e of the ring tension (Pa)
+  double ambient_pressure_Pa{101325.0};  ///< crankcase reference (Pa, absolute)
+  int bore_axial_nodes{120};             ///< M cells over [bore_z_top_m, bore_z_bottom_m]
+  double bore_z_top_m{0.005};            ///< top of the swept band (m)
+  double bore_z_bottom_m{0.1};           ///< bottom of the swept band (m)
+  double bore_m{0.091};                  ///< bore diameter (m), for the cell area
+  WearMaterial ring_wear{kNitridedSteelRing};
+  WearMaterial bore_wear{kGreyIronLiner};
+};
+
+/// Solver settings of the estimator (none changes the physics; all change cost/accuracy).
+struct RingEstimatorSettings {
+  bool coupled{true};                ///< false: each node by its own load balance (C ignored)
+  double tolerance{1e-5};            ///< local load balance, relative to F_R (the film error
+                                     ///< it leaves is below tolerance/|d ln F/d ln h| ≤ 1e-5)
+  double coupling_tolerance{1e-4};   ///< max |G_i| of (*) relative to F_R
+  int max_local_iterations{30};      ///< per node and step
+  int max_coupling_iterations{3};    ///< coupled Newton iterations per step
+  int cg_iterations{2};              ///< preconditioned CG iterations per coupled iteration
+  int evaporation_rows_per_step{1};  ///< bore-temperature rows refreshed per step (round robin;
+                                     ///< 120 rows at 10 kHz: all every 12 ms, ≪ the wall's
+                                     ///< thermal time; each row costs N exponentials)
+};
+
+/// Views of the non-table data (artefact datasets), row-major.
+struct RingEstimatorDataView {
+  RingEstimatorGeometry geometry;
+  std::span<const double> compliance_m_per_N_per_m;  ///< C, N×N (m per N/m), rigid modes
+                                                     ///< projected out
+  std::span<const double> dry_fit_clearance_m;       ///< N, ring in the bore at TRR, no oil
+  std::span<const double> distortion_m;  ///< bore distortion d(φ_i, z_k) at the bore cell
+                                         ///< centres, N×M ([i·M + k]); empty: round bore
+};
+
+/// Owning storage of a RingEstimatorDataView (setup time).
+struct RingEstimatorData {
+  RingEstimatorGeometry geometry;
+  std::vector<double> compliance_m_per_N_per_m, dry_fit_clearance_m, distortion_m;
+  [[nodiscard]] RingEstimatorDataView view() const noexcept {
+    return {geometry, compliance_m_per_N_per_m, dry_fit_clearance_m, distortion_m};
+  }
+};
+
+/// What a step's outputs mean.
+enum class EstimatorStatus : std::uint8_t {
+  kOk = 0,               ///< load balances and ring coupling met their tolerances
+  kNotConverged = 1,     ///< an iteration limit was reached: outputs are the last iterate,
+                         ///< residual_rel() says how far from (*) it is; state advanced
+  kOutOfTableRange = 2,  ///< converged, but a film or temperature fell outside a table axis
+                         ///< and the documented extrapolation was used; outputs valid
+  kInvalidInput = 3,     ///< an input is non-finite, out of range or a span has the wrong
+                         ///< size: nothing was advanced, outputs are the previous step's
+};
+[[nodiscard]] const char* to_string(EstimatorStatus s) noexcept;
+
+/// Inputs of one step.
+struct RingEstimatorInputs {
+  double time_step_s{1e-4};                    ///< Δt (s), > 0 and ≤ 0.1
+  double crank_deg{0.0};                       ///< engine crank angle θ (deg), any finite value
+  double speed_rpm{1500.0};                    ///< crank speed (rpm), ≥ 0
+  double cylinder_pressure_Pa{101325.0};       ///< absolute, > 0
+  double back_pressure_Pa{101325.0};           ///< ring back (groove) pressure, absolute, > 0
+  std::span<const double> film_temperature_K;  ///< N: oil film temperature at each node (K),
+                                               ///< the bore temperature at the ring
+  std::span<const double> bore_temperature_K;  ///< optional N×M ([i·M + k]): bore temperature
+                                               ///< at the cells, for evaporation; refreshed
+                                               ///< `evaporation_rows_per_step` rows a step
+  std::span<const double> supplied_film_m;     ///< optional N: measured supply (m) on upstrokes,
+                                               ///< ≥ 0; +inf: flooded
+};
+
+class RingEstimatorModel {
+ public:
+  /// Validates shapes and ranges and factorises the ring stiffness. models/ throws nothing: a
+  /// rejected input leaves ok() false and error() naming the field, the value and the
+  /// accepted range; an estimator on such a model returns kInvalidInput from every step
+  /// (the offline helpers turn it into an exception). The views must outlive the model.
+  RingEstimatorModel(const RingTablesView& tables, const RingEstimatorDataView& data,
+                     const RingEstimatorSettings& settings = {});
+
+  [[nodiscard]] bool ok() const noexcept { return error_.empty(); }
+  [[nodiscard]] const std::string& error() const noexcept { return error_; }
+
+  [[nodiscard]] const RingTablesView& tables() const noexcept { return tables_; }
+  [[nodiscard]] const RingEstimatorGeometry& geometry() const noexcept { return geo_; }
+  [[nodiscard]] const RingEstimatorSettings& settings() const noexcept { return settings_; }
+  [[nodiscard]] int nodes() const noexcept { return geo_.nodes; }
+  [[nodiscard]] std::span<const double> dry_fit_clearance_m() const noexcept { return dry_fit_; }
+  /// S = C⁺ (N/m per m), the ring's bending stiffness on the nodes.
+  [[nodiscard]] const Eigen::MatrixXd& stiffness() const noexcept { return stiff_; }
+
+ private:
+  friend class RingEstimator;
+  RingTablesView tables_;
+  RingEstimatorGeometry geo_;
+  RingEstimatorSettings settings_;
+  std::span<const double> dry_fit_, distortion_;
+  Eigen::MatrixXd stiff_;   // S
+  Eigen::MatrixXd modes_;   // V (columns: eigenvectors of S)
+  Eigen::VectorXd mode_k_;  // s_n ≥ 0
+  std::vector<double> cos_, sin_;
+  std::string error_;
+};
+
+class RingEstimator {
+ public:
+  /// State sized for the model (the only allocation). The model must outlive this object.
+  explicit RingEstimator(const RingEstimatorModel& model);
+
+  /// Advances one step. noexcept, no heap allocation (see the file comment).
+  [[nodiscard]] EstimatorStatus step(const RingEstimatorInputs& in) noexcept;
+
+  /// Sets every bore cell's evaporation rate from a bore temperature field (N×M, K), bringing
+  /// each cell's film up to date first. O(N·M); no allocation. Returns false on a wrong size.
+  bool set_bore_temperature(std::span<const double> bore_temperature_K) noexcept;
+  /// Clears the accumulated wear (bore and ring).
+  void reset_wear() noexcept;
+  /// Forgets the film history (next step starts like the first: uncoupled, no squeeze).
+  void reset_film() noexcept;
+  /// Sets the film history to h (N values, m, > 0): the next step squeezes from it. Returns
+  /// false (state unchanged) on a wrong size or a non-positive value.
+  bool set_film(std::span<const double> h_m) noexcept;
+
+  // Outputs of the last step (per node unless noted), valid until the next step.
+  [[nodiscard]] std::span<const double> h_min_m() const noexcept { return h_; }
+  [[nodiscard]] std::span<const double> load_hydro_N_per_m() const noexcept { return f_hyd_; }
+  [[nodiscard]] std::span<const double> load_asperity_N_per_m() const noexcept { return f_asp_; }
+  [[nodiscard]] std::span<const double> friction_N_per_m() const noexcept { return fric_; }
+  [[nodiscard]] std::span<const double> friction_power_W_per_m() const noexcept { return power_; }
+  [[nodiscard]] std::span<const double> film_left_m() const noexcept { return film_left_; }
+  [[nodiscard]] std::span<const double> supply_m() const noexcept { return supply_; }
+  [[nodiscard]] std::span<const double> x1_over_b() const noexcept { return x1_; }
+  [[nodiscard]] std::span<const double> bore_wear_rate_m2_per_s() const noexcept {
+    return wear_rate_;
+  }
+  [[nodiscard]] std::span<const Regime> regime() const noexcept { return regime_; }
+  /// Accumulated bore wear per cell, [i·M + k] (worn volume per unit circumference spread over
+  /// the cells under the face, per cell height: m), and ring face wear depth per node (m).
+  [[nodiscard]] std::span<const double> bore_wear_m() const noexcept { return bore_wear_; }
+  [[nodiscard]] std::span<const double> ring_wear_m() const noexcept { return ring_wear_; }
+  /// Bore film of cell (i, k) now (m).
+  [[nodiscard]] double bore_film_m(int i, int k) const noexcept;
+  [[nodiscard]] double ring_z_m() const noexcept { return z_ring_; }
+  [[nodiscard]] double ring_velocity_m_per_s() const noexcept { return v_; }
+  [[nodiscard]] double applied_load_N_per_m() const noexcept { return f_r_; }
+  [[nodiscard]] double residual_rel() const noexcept { return residual_; }
+  [[nodiscard]] int local_evaluations() const noexcept { return evaluations_; }
+  [[nodiscard]] int coupling_iterations() const noexcept { return coupling_its_; }
+  [[nodiscard]] double total_friction_power_W() const noexcept { return total_power_; }
+
+ private:
+  double solve_node(int i, double target, double h_start, bool& converged) noexcept;
+  double film_now(std::size_t cell) const noexcept;
+  void move_ring(double z_new) noexcept;
+  double cell_supply(int i) const noexcept;
+  void refresh_rates(std::span<const double> t_K) noexcept;
+  double distortion(int i, double z) const noexcept;
+
+  const RingEstimatorModel& m_;
+  int n_, m_cells_;
+  double dz_, cell_area_;
+  // Film state.
+  std::vector<double> h_, h_prev_, h_older_, h_pred_;
+  std::vector<NodeConditions> cond_;
+  std::vector<ReducedSection> last_;                     // last evaluation per node …
+  std::vector<double> last_h_;                           // … and its film
+  std::vector<double> target_, k_, d_, f_l_, reaction_;  // reaction_: S(h − d), last step
+  int steps_done_{0};
+  // Outputs.
+  std::vector<double> f_hyd_, f_asp_, fric_, power_, film_left_, supply_, x1_, wear_rate_;
+  std::vector<Regime> regime_;
+  std::vector<std::uint8_t> limit_;  // node at its detachment limit (solve_node)
+  std::vector<double> deposit_;      // film to deposit at the next move (downstroke only)
+  // Bore film cells (lazy evaporation) and wear.
+  std::vector<double> cell_film_, cell_time_, cell_rate_, bore_wear_, ring_wear_;
+  int rate_row_{0};
+  double time_s_{0.0}, z_ring_{0.0}, v_{0.0}, f_r_{0.0}, residual_{0.0}, total_power_{0.0};
+  int evaluations_{0}, coupling_its_{0};
+  // Coupling workspace.
+  Eigen::VectorXd x_, r_, z_, p_, q_, y_, dh_, tmp_;
+};
+
+}  // namespace ringguard::models

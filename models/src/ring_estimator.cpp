@@ -1,0 +1,622 @@
+#include "ringguard/models/ring_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace ringguard::models {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kStiffnessFloor = 1e-3;  // × F_R/h: a node carrying nothing still has a pivot
+constexpr double kMaxLogStep = 0.7;       // a local Newton step changes h by at most ×2
+constexpr double kAttachedLimit = 1.0 - 1e-3;  // x₁/b beyond which no film is attached
+constexpr double kStarvedLimit = 1e-3;         // x₁/b above which the section is starved
+constexpr double kPinnedStiffness = 1e6;       // × F_R/h: a node held at its detachment limit
+constexpr double kBracketClosed = 1e-7;        // relative bracket width that locates a load jump
+
+bool finite_positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
+
+// The first problem of a face table, or empty.
+std::string check_face(const FaceTableView& f, const char* name) {
+  std::string err;
+  auto require = [&](bool ok, const std::string& what) {
+    if (!ok && err.empty()) err = "ring estimator: " + what;
+  };
+  const std::size_t n = f.film.nodes.size() * f.supply.nodes.size() * f.gas.nodes.size() *
+                        f.squeeze.nodes.size() * kFaceQuantities;
+  require(!f.film.nodes.empty() && !f.gas.nodes.empty() && !f.squeeze.nodes.empty() &&
+              !f.supply.nodes.empty(),
+          std::string(name) + ": empty axis");
+  require(f.values.size() == n, std::string(name) + ": values hold " +
+                                    std::to_string(f.values.size()) + ", axes need " +
+                                    std::to_string(n));
+  for (const AxisView* a : {&f.film, &f.supply, &f.gas, &f.squeeze}) {
+    for (std::size_t i = 1; i < a->nodes.size(); ++i) {
+      require(a->nodes[i] > a->nodes[i - 1],
+              std::string(name) + ": axis " + a->name + " not strictly increasing");
+    }
+  }
+  require(
+      f.flooded_inlet.size() == f.film.nodes.size() * f.gas.nodes.size() * f.squeeze.nodes.size(),
+      std::string(name) + ": flooded_inlet needs film × gas × squeeze values");
+  for (const double v : f.values)
+    require(std::isfinite(v), std::string(name) + ": non-finite value");
+  require(f.detach_psi.size() == f.flooded_inlet.size(),
+          std::string(name) + ": detach_psi needs film × gas × squeeze values");
+  for (const double v : f.flooded_inlet) {
+    require(std::isfinite(v), std::string(name) + ": non-finite flooded inlet flux");
+  }
+  for (const double v : f.detach_psi) {
+    require(v >= 0.0 && v <= 1.0, std::string(name) + ": detach_psi outside [0, 1]");
+  }
+  return err;
+}
+}  // namespace
+
+const char* to_string(EstimatorStatus s) noexcept {
+  switch (s) {
+    case EstimatorStatus::kOk:
+      return "ok";
+    case EstimatorStatus::kNotConverged:
+      return "not converged";
+    case EstimatorStatus::kOutOfTableRange:
+      return "out of table range";
+    case EstimatorStatus::kInvalidInput:
+      return "invalid input";
+  }
+  return "unknown";
+}
+
+RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
+                                       const RingEstimatorDataView& data,
+                                       const RingEstimatorSettings& settings)
+    : tables_(tables), geo_(data.geometry), settings_(settings) {
+  // Setup-time checks: the first problem is kept in error_ (models/ throws nothing).
+  auto require = [&](bool ok, const std::string& what) {
+    if (!ok && error_.empty()) error_ = "ring estimator: " + what;
+  };
+  const int n = geo_.nodes;
+  require(n >= 12 && n <= 361, "geometry.nodes = " + std::to_string(n) + " (accepted 12 … 361)");
+  require(is_valid(geo_.crank), "geometry.crank: invalid slider-crank");
+  require(finite_positive(geo_.ring_width_m), "geometry.ring_width_m must be > 0");
+  require(std::isfinite(geo_.elastic_pressure_Pa) && geo_.elastic_pressure_Pa >= 0.0,
+          "geometry.elastic_pressure_Pa must be ≥ 0");
+  require(finite_positive(geo_.ambient_pressure_Pa), "geometry.ambient_pressure_Pa must be > 0");
+  require(geo_.bore_axial_nodes >= 2, "geometry.bore_axial_nodes must be ≥ 2");
+  require(geo_.bore_z_bottom_m > geo_.bore_z_top_m, "geometry.bore_z: bottom must exceed top");
+  require(finite_positive(geo_.bore_m), "geometry.bore_m must be > 0");
+  require(is_valid(geo_.ring_wear) && is_valid(geo_.bore_wear), "geometry: invalid wear material");
+  require(finite_positive(tables_.sigma_m), "tables.sigma_m must be > 0 (the film axis is h/σ)");
+  require(finite_positive(tables_.width_m) &&
+              std::abs(tables_.width_m - geo_.ring_width_m) <= 1e-12 * geo_.ring_width_m,
+          "tables.width_m differs from geometry.ring_width_m");
+  require(finite_positive(tables_.curvature_per_m), "tables.curvature_per_m must be > 0");
+  if (error_.empty()) error_ = check_face(tables_.upstroke, "tables.upstroke");
+  if (error_.empty()) error_ = check_face(tables_.downstroke, "tables.downstroke");
+  for (const UniformTableView* t : {&tables_.asperity, &tables_.viscosity, &tables_.evaporation}) {
+    require(t->values.size() >= 2 && finite_positive(t->dx), "a 1-D table is empty or unordered");
+    for (const double v : t->values)
+      require(std::isfinite(v), "a 1-D table has a non-finite value");
+  }
+  require(settings_.tolerance > 0.0 && settings_.tolerance < 0.1, "settings.tolerance (0, 0.1)");
+  require(settings_.coupling_tolerance > 0.0, "settings.coupling_tolerance must be > 0");
+  require(settings_.max_local_iterations >= 1 && settings_.max_coupling_iterations >= 0 &&
+              settings_.cg_iterations >= 1 && settings_.evaporation_rows_per_step >= 0,
+          "settings: iteration counts");
+  const std::size_t nn = static_cast<std::size_t>(n);
+  require(data.compliance_m_per_N_per_m.size() == nn * nn,
+          "compliance has " + std::to_string(data.compliance_m_per_N_per_m.size()) +
+              " values, needs N² = " + std::to_string(nn * nn));
+  require(data.dry_fit_clearance_m.empty() || data.dry_fit_clearance_m.size() == nn,
+          "dry_fit_clearance_m needs N values");
+  require(data.distortion_m.empty() ||
+              data.distortion_m.size() == nn * static_cast<std::size_t>(geo_.bore_axial_nodes),
+          "distortion_m needs N × M values");
+  if (!error_.empty()) return;
+  dry_fit_ = data.dry_fit_clearance_m;
+  distortion_ = data.distortion_m;
+
+  cos_.resize(nn);
+  sin_.resize(nn);
+  Eigen::MatrixXd basis(n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double phi = kTwoPi * i / n;
+    cos_[i] = std::cos(phi);
+    sin_[i] = std::sin(phi);
+    basis(i, 0) = 1.0;
+    basis(i, 1) = cos_[i];
+    basis(i, 2) = sin_[i];
+  }
+  Eigen::MatrixXd c(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) c(i, j) = data.compliance_m_per_N_per_m[nn * i + j];
+  }
+  require(c.allFinite(), "compliance has non-finite values");
+  if (!error_.empty()) return;
+  c = 0.5 * (c + c.transpose()).eval();
+  // S = C⁺ on the bending modes: (C + q̄Q)⁻¹ − Q/q̄ with Q the rigid-mode projector; q̄ (the
+  // mean bending compliance) keeps C + q̄Q well scaled.
+  const Eigen::MatrixXd q = basis * (basis.transpose() * basis).inverse() * basis.transpose();
+  const double q_bar = c.trace() / (n - 3);
+  require(q_bar > 0.0, "compliance has no positive bending compliance");
+  if (!error_.empty()) return;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(c + q_bar * q);
+  require(es.info() == Eigen::Success, "compliance eigen-decomposition failed");
+  if (!error_.empty()) return;
+  require(es.eigenvalues().minCoeff() > 1e-14 * es.eigenvalues().maxCoeff(),
+          "compliance is not positive definite on the bending modes");
+  if (!error_.empty()) return;
+  stiff_ = es.eigenvectors() * es.eigenvalues().cwiseInverse().asDiagonal() *
+               es.eigenvectors().transpose() -
+           q / q_bar;
+  stiff_ = 0.5 * (stiff_ + stiff_.transpose()).eval();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ks(stiff_);
+  require(ks.info() == Eigen::Success, "stiffness eigen-decomposition failed");
+  if (!error_.empty()) return;
+  modes_ = ks.eigenvectors();
+  mode_k_ = ks.eigenvalues().cwiseMax(0.0);
+}
+
+RingEstimator::RingEstimator(const RingEstimatorModel& model)
+    : m_(model),
+      n_(model.geo_.nodes),
+      m_cells_(model.geo_.bore_axial_nodes),
+      dz_((model.geo_.bore_z_bottom_m - model.geo_.bore_z_top_m) / model.geo_.bore_axial_nodes),
+      cell_area_(std::numbers::pi * model.geo_.bore_m / model.geo_.nodes *
+                 (model.geo_.bore_z_bottom_m - model.geo_.bore_z_top_m) /
+                 model.geo_.bore_axial_nodes) {
+  if (!model.ok()) n_ = 0;  // an invalid model: every step returns kInvalidInput
+  const std::size_t n = static_cast<std::size_t>(n_);
+  limit_.assign(static_cast<std::size_t>(n_), 0);
+  for (auto* v :
+       {&reaction_, &h_, &h_prev_, &h_older_, &h_pred_, &target_, &k_, &d_, &f_l_, &f_hyd_, &f_asp_,
+        &fric_, &power_, &film_left_, &supply_, &x1_, &wear_rate_, &deposit_, &ring_wear_}) {
+    v->assign(n, 0.0);
+  }
+  cond_.assign(n, NodeConditions{});
+  last_.assign(n, ReducedSection{});
+  last_h_.assign(n, -1.0);
+  regime_.assign(n, Regime::kFullyFloodedHydrodynamic);
+  const std::size_t cells = n * static_cast<std::size_t>(m_cells_);
+  cell_film_.assign(cells, 0.0);
+  cell_time_.assign(cells, 0.0);
+  cell_rate_.assign(cells, 0.0);
+  bore_wear_.assign(cells, 0.0);
+  for (auto* v : {&x_, &r_, &z_, &p_, &q_, &y_, &dh_, &tmp_}) v->setZero(n_);
+  z_ring_ = model.geo_.top_ring_tdc_z_m;
+}
+
+double RingEstimator::film_now(std::size_t cell) const noexcept {
+  const double f = cell_film_[cell] - cell_rate_[cell] * (time_s_ - cell_time_[cell]);
+  return f > 0.0 ? f : 0.0;
+}
+
+double RingEstimator::bore_film_m(int i, int k) const noexcept {
+  if (i < 0 || i >= n_ || k < 0 || k >= m_cells_) return 0.0;
+  return film_now(static_cast<std::size_t>(i) * m_cells_ + k);
+}
+
+// As BoreFilm::move_ring (bore_film.hpp): cells whose centre the top edge crosses change state.
+void RingEstimator::move_ring(double z_new) noexcept {
+  const double z_old = z_ring_;
+  z_ring_ = z_new;
+  if (z_new == z_old) return;
+  const double z_top = m_.geo_.bore_z_top_m;
+  const double lo = std::min(z_old, z_new);
+  const double hi = std::max(z_old, z_new);
+  const int k0 = std::max(0, static_cast<int>(std::ceil((lo - z_top) / dz_ - 0.5)));
+  const int k1 = std::min(m_cells_ - 1, static_cast<int>(std::floor((hi - z_top) / dz_ - 0.5)));
+  const bool down = z_new > z_old;
+  for (int k = k0; k <= k1; ++k) {
+    const double zc = z_top + (k + 0.5) * dz_;
+    if (!(zc >= lo && zc < hi)) continue;
+    for (int i = 0; i < n_; ++i) {
+      const std::size_t c = static_cast<std::size_t>(i) * m_cells_ + k;
+      // Down: the uncovered cell receives the film left behind (adding to what it holds);
+      // up: the covered cell's oil is picked up.
+      cell_film_[c] = down ? film_now(c) + std::max(deposit_[i], 0.0) : 0.0;
+      cell_time_[c] = time_s_;
+    }
+  }
+}
+
+double RingEstimator::cell_supply(int i) const noexcept {
+  const int k = static_cast<int>(std::ceil((z_ring_ - m_.geo_.bore_z_top_m) / dz_ - 0.5)) - 1;
+  if (k < 0) return 0.0;
+  return film_now(static_cast<std::size_t>(i) * m_cells_ + std::min(k, m_cells_ - 1));
+}
+
+void RingEstimator::refresh_rates(std::span<const double> t_K) noexcept {
+  const int rows = std::min(m_.settings_.evaporation_rows_per_step, m_cells_);
+  for (int r = 0; r < rows; ++r) {
+    const int k = rate_row_;
+    rate_row_ = (rate_row_ + 1) % m_cells_;
+    for (int i = 0; i < n_; ++i) {
+      const std::size_t c = static_cast<std::size_t>(i) * m_cells_ + k;
+      cell_film_[c] = film_now(c);  // the old rate up to now, the new one from now on
+      cell_time_[c] = time_s_;
+      const double rate = sample_uniform(m_.tables_.evaporation, t_K[c]).value;
+      cell_rate_[c] = std::isfinite(rate) ? rate : 0.0;
+    }
+  }
+}
+
+bool RingEstimator::set_bore_temperature(std::span<const double> t_K) noexcept {
+  if (t_K.size() != static_cast<std::size_t>(n_) * m_cells_) return false;
+  for (const double t : t_K) {
+    if (!finite_positive(t)) return false;
+  }
+  for (std::size_t c = 0; c < t_K.size(); ++c) {
+    cell_film_[c] = film_now(c);
+    cell_time_[c] = time_s_;
+    const double rate = sample_uniform(m_.tables_.evaporation, t_K[c]).value;
+    cell_rate_[c] = std::isfinite(rate) ? rate : 0.0;
+  }
+  return true;
+}
+
+void RingEstimator::reset_wear() noexcept {
+  std::fill(bore_wear_.begin(), bore_wear_.end(), 0.0);
+  std::fill(ring_wear_.begin(), ring_wear_.end(), 0.0);
+}
+
+void RingEstimator::reset_film() noexcept {
+  steps_done_ = 0;
+  std::fill(reaction_.begin(), reaction_.end(), 0.0);
+}
+
+bool RingEstimator::set_film(std::span<const double> h_m) noexcept {
+  if (h_m.size() != static_cast<std::size_t>(n_)) return false;
+  for (const double h : h_m) {
+    if (!finite_positive(h)) return false;
+  }
+  for (int i = 0; i < n_; ++i) h_[i] = h_prev_[i] = h_older_[i] = h_m[i];
+  steps_done_ = 1;  // a history without a trend: the predictor holds h
+  return true;
+}
+
+double RingEstimator::distortion(int i, double z) const noexcept {
+  if (m_.distortion_.empty()) return 0.0;
+  const double s = (z - m_.geo_.bore_z_top_m) / dz_ - 0.5;
+  const double* row = m_.distortion_.data() + static_cast<std::size_t>(i) * m_cells_;
+  if (!(s > 0.0)) return row[0];
+  if (!(s < m_cells_ - 1)) return row[m_cells_ - 1];
+  const int k = static_cast<int>(s);
+  const double w = s - k;
+  return row[k] + w * (row[k + 1] - row[k]);
+}
+
+// Eq. (15) for node i: F_h(h) + F_a(h) = target, bracketed Newton in ln h. The hydrodynamic
+// branch (h > σ) is taken whenever the film just above σ carries the target — the section's
+// own choice (ring_section.hpp; cycle.hpp's σ barrier); otherwise the asperities alone carry
+// it below σ (full boundary, §3.5.1). The last evaluation (at the returned film) is left in
+// f_hyd_/f_asp_/… by the caller's final pass.
+double RingEstimator::solve_node(int i, double target, double h_start, bool& converged) noexcept {
+  const RingTablesView& t = m_.tables_;
+  const NodeConditions& c = cond_[i];
+  const double sigma = t.sigma_m;
+  const double tol = m_.settings_.tolerance * target;
+  const double h_floor = sigma * (1.0 + 1e-6);
+  const int max_it = m_.settings_.max_local_iterations;
+  converged = false;
+  limit_[i] = 0;
+  double h = std::clamp(std::isfinite(h_start) ? h_start : 2.0 * sigma, h_floor, kMaxFilm_m);
+  double lo = -1.0, hi = -1.0;  // thinner film with surplus load, thicker with deficit
+  bool asperity_branch = false;
+  for (int it = 0; it < max_it; ++it) {
+    const ReducedSection s = reduced_section(t, c, h, true);
+    ++evaluations_;
+    last_[i] = s;  // kept for the outputs when the film does not move again
+    last_h_[i] = h;
+    const double r = s.load_hydro_N_per_m + s.load_asperity_N_per_m - target;
+    k_[i] = -s.d_load_d_h;
+    if (std::abs(r) <= tol) {
+      converged = true;
+      return h;
+    }
+    if (r > 0.0) {
+      lo = h;
+      if (h >= kMaxFilm_m) return h;  // lift-off: carries more than F_R even at kMaxFilm_m
+    } else {
+      hi = h;
+      if (h <= h_floor) {  // the film just above σ cannot carry it: asperities alone
+        asperity_branch = true;
+        break;
+      }
+    }
+    double step = (s.d_load_d_h < 0.0 && std::isfinite(s.d_load_d_h))
+                      ? -r / (h * s.d_load_d_h)
+                      : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
+    step = std::clamp(step, -kMaxLogStep, kMaxLogStep);
+    double hn = std::clamp(h * std::exp(step), h_floor, kMaxFilm_m);
+    if (lo > 0.0 && hi > 0.0 && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
+    if (lo > 0.0 && hi > 0.0 && hi - lo <= kBracketClosed * hi) {
+      // The bracket closed on a jump of the load: the detachment limit (ring_tables.hpp,
+      // ψ = ψ_det; the section's kDetachmentLimit). Every load between the two sides has
+      // this film; the outputs are taken on the attached side, its pressure scaled to carry
+      // the target (as the section does).
+      converged = true;
+      limit_[i] = 1;
+      return lo;
+    }
+    h = hn;
+  }
+  if (!asperity_branch) return h;
+  // Full boundary: F_a(h) = target on (0, σ], F_a falling.
+  h = sigma;
+  lo = -1.0;
+  hi = sigma;
+  for (int it = 0; it < max_it; ++it) {
+    const TableValue a = asperity_load(t, h);
+    ++evaluations_;
+    const double r = a.value - target;
+    k_[i] = -a.d_dx;
+    if (std::abs(r) <= tol) {
+      converged = true;
+      return h;
+    }
+    if (r > 0.0) {
+      lo = h;
+    } else {
+      hi = h;
+    }
+    double step = (a.d_dx < 0.0 && std::isfinite(a.d_dx)) ? -r / (h * a.d_dx)
+                                                          : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
+    step = std::clamp(step, -kMaxLogStep, kMaxLogStep);
+    double hn = h * std::exp(step);
+    if (lo > 0.0 && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
+    if (lo < 0.0 && !(hn < hi)) hn = 0.5 * (h + hi);
+    h = hn;
+  }
+  return h;
+}
+
+EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
+  const RingEstimatorGeometry& geo = m_.geo_;
+  const RingTablesView& t = m_.tables_;
+  const RingEstimatorSettings& set = m_.settings_;
+  const std::size_t n = static_cast<std::size_t>(n_);
+  // Inputs (nothing advances on a bad one).
+  bool ok = m_.ok() && std::isfinite(in.time_step_s) && in.time_step_s > 0.0 &&
+            in.time_step_s <= 0.1 && std::isfinite(in.crank_deg) && std::isfinite(in.speed_rpm) &&
+            in.speed_rpm >= 0.0 && finite_positive(in.cylinder_pressure_Pa) &&
+            finite_positive(in.back_pressure_Pa) && in.film_temperature_K.size() == n &&
+            (in.bore_temperature_K.empty() ||
+             in.bore_temperature_K.size() == n * static_cast<std::size_t>(m_cells_)) &&
+            (in.supplied_film_m.empty() || in.supplied_film_m.size() == n);
+  for (std::size_t i = 0; ok && i < n; ++i) ok = finite_positive(in.film_temperature_K[i]);
+  for (std::size_t i = 0; ok && i < in.bore_temperature_K.size(); ++i) {
+    ok = finite_positive(in.bore_temperature_K[i]);
+  }
+  for (std::size_t i = 0; ok && i < in.supplied_film_m.size(); ++i) {
+    ok = in.supplied_film_m[i] >= 0.0;  // +inf: flooded; NaN fails
+  }
+  if (!ok) return EstimatorStatus::kInvalidInput;
+
+  const double dt = in.time_step_s;
+  bool out_of_range = false, all_converged = true;
+  evaluations_ = 0;
+  coupling_its_ = 0;
+
+  // 1. Kinematics and loads (eq. 16).
+  const PistonMotion pm = piston_motion(geo.crank, in.crank_deg, rpm_to_rad_per_s(in.speed_rpm));
+  const double v = pm.velocity_m_per_s;
+  const double z = geo.top_ring_tdc_z_m + pm.position_m;
+  v_ = v;
+  const double gauge = std::max(in.cylinder_pressure_Pa - geo.ambient_pressure_Pa, 0.0);
+  const double back = std::max(in.back_pressure_Pa - geo.ambient_pressure_Pa, 0.0);
+  const double b = geo.ring_width_m;
+  const double f_r = (back + geo.elastic_pressure_Pa) * b;
+  f_r_ = f_r;
+
+  // 2. Bore film: the ring moves (deposition down, pick-up up); evaporation rates.
+  if (!in.bore_temperature_K.empty()) refresh_rates(in.bore_temperature_K);
+  move_ring(z);
+
+  // Node conditions.
+  for (int i = 0; i < n_; ++i) {
+    NodeConditions& c = cond_[i];
+    const TableValue mu = sample_uniform(t.viscosity, in.film_temperature_K[i]);
+    out_of_range = out_of_range || mu.out_of_range;
+    c.ring_velocity_m_per_s = v;
+    c.viscosity_Pa_s = mu.value;
+    c.pressure_top_Pa = gauge;
+    double supply = 0.0;
+    if (v < 0.0) {  // upstroke: the bore film ahead of the top edge is the supply (§4.3.2)
+      supply = in.supplied_film_m.empty() ? cell_supply(i) : in.supplied_film_m[i];
+      supply = std::max(supply, 1e-12);  // a dry bore means starvation, not flooding
+    }
+    c.supplied_film_m = supply;
+    supply_[i] = supply;
+    d_[i] = distortion(i, z + 0.5 * b);
+  }
+
+  // 3. Films. First step: each node by its own load balance without squeeze.
+  if (steps_done_ == 0) {
+    for (int i = 0; i < n_; ++i) {
+      cond_[i].time_step_s = 0.0;
+      cond_[i].squeeze_rate_m_per_s = 0.0;
+      bool conv = false;
+      h_[i] = solve_node(i, f_r, 2.0 * t.sigma_m, conv);
+      h_prev_[i] = h_[i];
+    }
+  }
+  for (int i = 0; i < n_; ++i) {
+    cond_[i].time_step_s = dt;
+    cond_[i].previous_h_min_m = h_prev_[i];
+    h_pred_[i] = steps_done_ >= 2 ? std::clamp(2.0 * h_prev_[i] - h_older_[i], 0.5 * h_prev_[i],
+                                               2.0 * h_prev_[i])
+                                  : h_prev_[i];
+  }
+  // (a) local balances with the ring's elastic reaction of the last step, S(h_prev − d),
+  // frozen (0 on the first step).
+  for (int i = 0; i < n_; ++i) {
+    target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
+    bool conv = false;
+    h_[i] = solve_node(i, target_[i], h_pred_[i], conv);
+    all_converged = all_converged && conv;
+  }
+  // (b) coupled Newton on G(h) = F_L(h) − F_R − S(h − d) = 0, globalised: a step is taken
+  // only if it lowers the merit max|G_i|/F_R (halved up to 4 times) — the load curve has a
+  // kink at ḣ = 0 (the squeeze film carries on approach only), where a Newton step from the
+  // approach side overshoots into separation.
+  residual_ = 0.0;
+  if (set.coupled) {
+    const double scale = std::max(f_r, 1.0);
+    const double sigma = t.sigma_m;
+    // F_L, stiffness and G at the films `hh` (into f_l_, k_, y_, r_); returns the merit.
+    auto evaluate = [&](const Eigen::VectorXd& hh) noexcept {
+      for (int i = 0; i < n_; ++i) {
+        const ReducedSection s = reduced_section(t, cond_[i], hh[i], true);
+        ++evaluations_;
+        last_[i] = s;
+        last_h_[i] = hh[i];
+        f_l_[i] = s.load_hydro_N_per_m + s.load_asperity_N_per_m;
+        k_[i] = std::max(-s.d_load_d_h, kStiffnessFloor * scale / hh[i]);
+        tmp_[i] = hh[i] - d_[i];
+      }
+      y_.noalias() = m_.stiff_ * tmp_;
+      double merit = 0.0;
+      for (int i = 0; i < n_; ++i) {
+        r_[i] = f_l_[i] - f_r - y_[i];
+        if (limit_[i] != 0) {  // at the detachment limit: any load in the jump, film pinned
+          r_[i] = 0.0;
+          k_[i] = kPinnedStiffness * scale / hh[i];
+          continue;
+        }
+        merit = std::max(merit, std::abs(r_[i]) / scale);
+      }
+      return merit;
+    };
+    for (int i = 0; i < n_; ++i) x_[i] = h_[i];
+    double merit = evaluate(x_);
+    bool coupled_ok = merit <= set.coupling_tolerance;
+    for (int it = 0; it < set.max_coupling_iterations && !coupled_ok; ++it) {
+      ++coupling_its_;
+      double k_mean = 0.0;
+      for (int i = 0; i < n_; ++i) k_mean += (limit_[i] != 0 ? 0.0 : k_[i]) / n_;
+      k_mean = std::max(k_mean, kStiffnessFloor * scale / x_.mean());
+      // (K + S) δ = G by preconditioned CG, M⁻¹ = V diag(1/(k̄ + s_n)) Vᵀ.
+      auto precondition = [&](const Eigen::VectorXd& src, Eigen::VectorXd& dst) noexcept {
+        q_.noalias() = m_.modes_.transpose() * src;
+        for (int j = 0; j < n_; ++j) q_[j] /= (k_mean + m_.mode_k_[j]);
+        dst.noalias() = m_.modes_ * q_;
+      };
+      dh_.setZero();
+      z_ = r_;  // CG residual
+      precondition(z_, p_);
+      double rz = z_.dot(p_);
+      y_ = p_;  // search direction (y_ is recomputed by the next evaluate)
+      for (int cg = 0; cg < set.cg_iterations; ++cg) {
+        tmp_.noalias() = m_.stiff_ * y_;
+        for (int i = 0; i < n_; ++i) tmp_[i] += k_[i] * y_[i];
+        const double pap = y_.dot(tmp_);
+        if (!(pap > 0.0)) break;
+        const double a = rz / pap;
+        dh_ += a * y_;
+        if (cg + 1 == set.cg_iterations) break;
+        z_ -= a * tmp_;
+        precondition(z_, p_);
+        const double rz_new = z_.dot(p_);
+        y_ = p_ + (rz_new / rz) * y_;
+        rz = rz_new;
+      }
+      // A film at most halves or doubles per iteration; a film above σ does not jump it
+      // (at most half way there) — the local solve has chosen the branch.
+      double alpha = 1.0;
+      for (int i = 0; i < n_; ++i) {
+        const double st = dh_[i];
+        const double h = x_[i];
+        if (st < -0.5 * h) alpha = std::min(alpha, 0.5 * h / -st);
+        if (st > h) alpha = std::min(alpha, h / st);
+        if (h > sigma && st < 0.0 && h + st < sigma + 0.5 * (h - sigma)) {
+          alpha = std::min(alpha, 0.5 * (h - sigma) / -st);
+        }
+      }
+      if (!std::isfinite(alpha) || !dh_.allFinite()) {
+        merit = evaluate(x_);  // y_ held the CG direction: restore the state of x_
+        break;
+      }
+      bool moved = false;
+      for (int ls = 0; ls < 5 && !moved; ++ls, alpha *= 0.5) {
+        q_ = x_ + alpha * dh_;
+        const double m_try = evaluate(q_);
+        if (m_try < merit) {
+          x_ = q_;
+          merit = m_try;
+          moved = true;
+        }
+      }
+      if (!moved) {  // restore the state of x_ in f_l_, k_, y_, r_
+        merit = evaluate(x_);
+        break;
+      }
+      coupled_ok = merit <= set.coupling_tolerance;
+    }
+    residual_ = merit;
+    for (int i = 0; i < n_; ++i) h_[i] = x_[i];
+    all_converged = all_converged && coupled_ok;
+  }
+
+  // 4. Outputs at the films: loads, friction, regime, wear; deposition for the next move.
+  const double u = std::abs(v);
+  const double z_top = geo.bore_z_top_m;
+  const double thr = t.regime_share;
+  total_power_ = 0.0;
+  for (int i = 0; i < n_; ++i) {
+    ReducedSection s = last_h_[i] == h_[i] ? last_[i] : reduced_section(t, cond_[i], h_[i], true);
+    if (limit_[i] != 0 && s.load_hydro_N_per_m > 0.0) {
+      const double want = (set.coupled ? f_r + y_[i] : f_r) - s.load_asperity_N_per_m;
+      s.load_hydro_N_per_m = std::clamp(want, 0.0, s.load_hydro_N_per_m);
+    }
+    out_of_range = out_of_range || s.out_of_range;
+    f_hyd_[i] = s.load_hydro_N_per_m;
+    f_asp_[i] = s.load_asperity_N_per_m;
+    fric_[i] = s.friction_viscous_N_per_m + t.boundary_friction * s.load_asperity_N_per_m;
+    power_[i] = fric_[i] * u;
+    total_power_ += power_[i] * kTwoPi * 0.5 * geo.bore_m / n_;
+    film_left_[i] = s.film_left_m;
+    x1_[i] = s.x1_over_b;
+    // Regime (§3.4), as the section classifies it.
+    const double total = s.load_hydro_N_per_m + s.load_asperity_N_per_m;
+    const bool film = s.x1_over_b < kAttachedLimit && h_[i] > t.sigma_m;
+    const bool starved = s.x1_over_b > kStarvedLimit;
+    const double share_a = total > 0.0 ? s.load_asperity_N_per_m / total : 0.0;
+    const double share_h = total > 0.0 ? s.load_hydro_N_per_m / total : 0.0;
+    if (!film || (total > 0.0 && share_h < thr)) {
+      regime_[i] = Regime::kFullBoundary;
+    } else if (share_a < thr) {
+      regime_[i] =
+          starved ? Regime::kPartiallyFloodedHydrodynamic : Regime::kFullyFloodedHydrodynamic;
+    } else {
+      regime_[i] = starved ? Regime::kPartiallyFloodedMixed : Regime::kFullyFloodedMixed;
+    }
+    // Archard, eq. (1), on the asperity load: bore volume per unit circumference spread over
+    // the cells under the face [z, z + b]; ring face depth = volume / b.
+    wear_rate_[i] = archard_volume_rate_m2_per_s(geo.bore_wear, s.load_asperity_N_per_m, u);
+    const double vol = wear_rate_[i] * dt;
+    const int k_lo = std::max(0, static_cast<int>((z - z_top) / dz_) - 1);
+    const int k_hi = std::min(m_cells_ - 1, static_cast<int>((z + b - z_top) / dz_) + 1);
+    for (int k = k_lo; k <= k_hi; ++k) {
+      const double c0 = z_top + k * dz_;
+      const double overlap = std::max(0.0, std::min(c0 + dz_, z + b) - std::max(c0, z));
+      bore_wear_[static_cast<std::size_t>(i) * m_cells_ + k] += vol / b * overlap / dz_;
+    }
+    ring_wear_[i] +=
+        archard_volume_rate_m2_per_s(geo.ring_wear, s.load_asperity_N_per_m, u) * dt / b;
+    deposit_[i] = v > 0.0 ? film_left_[i] : 0.0;  // left only behind a descending ring
+  }
+  for (int i = 0; i < n_; ++i) {
+    h_older_[i] = h_prev_[i];
+    h_prev_[i] = h_[i];
+    reaction_[i] = set.coupled ? y_[i] : 0.0;  // S(h − d) at this step's films
+  }
+  ++steps_done_;
+  time_s_ += dt;
+  if (!all_converged) return EstimatorStatus::kNotConverged;
+  return out_of_range ? EstimatorStatus::kOutOfTableRange : EstimatorStatus::kOk;
+}
+
+}  // namespace ringguard::models

@@ -1,0 +1,367 @@
+#include "ringguard/models/ring_tables.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ringguard::models {
+
+namespace {
+
+AxisView axis(const std::vector<double>& v, const char* name, const char* unit) noexcept {
+  bool uniform = v.size() >= 2;
+  if (uniform) {
+    const double d = (v.back() - v.front()) / static_cast<double>(v.size() - 1);
+    for (std::size_t i = 1; i < v.size() && uniform; ++i) {
+      uniform = std::abs(v[i] - (v.front() + d * static_cast<double>(i))) <= 1e-12 * std::abs(d);
+    }
+  }
+  return {std::span<const double>(v), uniform, name, unit};
+}
+
+FaceTableView face_view(const RingTables::Face& f) noexcept {
+  return {axis(f.film, "ln(h/sigma-1)", "1"),
+          axis(f.supply, "(psi-psi_det)/(1-psi_det)", "1"),
+          axis(f.gas, "g/N", "1"),
+          axis(f.squeeze, "c/(a+|c|)", "1"),
+          std::span<const float>(f.values),
+          std::span<const double>(f.inlet),
+          std::span<const double>(f.detach)};
+}
+
+// Cell of x on an axis: lower node index i (0 … n−2), weight w ∈ [0, 1] of node i+1 and the
+// derivative dw/dx (0 where x is clamped). A one-node axis gives i = 0, w = 0.
+struct Cell {
+  int i;
+  double w;
+  double dw;
+};
+
+inline Cell locate(const AxisView& a, double x) noexcept {
+  const int n = static_cast<int>(a.nodes.size());
+  if (n < 2) return {0, 0.0, 0.0};
+  const double* v = a.nodes.data();
+  if (!(x > v[0])) return {0, 0.0, 0.0};  // also NaN → clamped low
+  if (!(x < v[n - 1])) return {n - 2, 1.0, 0.0};
+  int i = 0;
+  if (a.uniform) {
+    const double inv = (n - 1) / (v[n - 1] - v[0]);
+    i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
+  } else {
+    int lo = 0, hi = n - 1;  // v[lo] ≤ x < v[hi]
+    while (hi - lo > 1) {
+      const int mid = (lo + hi) >> 1;
+      if (v[mid] <= x) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
+    i = lo;
+  }
+  const double inv_d = 1.0 / (v[i + 1] - v[i]);
+  return {i, (x - v[i]) * inv_d, inv_d};
+}
+
+}  // namespace
+
+RingTablesView RingTables::view() const noexcept {
+  RingTablesView v;
+  v.upstroke = face_view(upstroke);
+  v.downstroke = face_view(downstroke);
+  v.asperity = {asperity_lambda0,
+                asperity_dlambda,
+                std::span<const double>(asperity_ln_N_per_m),
+                true,
+                "1",
+                "N/m"};
+  v.viscosity = {
+      viscosity_T0_K, viscosity_dT_K, std::span<const double>(viscosity_ln_Pa_s), true, "K",
+      "Pa s"};
+  v.evaporation = {evaporation_T0_K,
+                   evaporation_dT_K,
+                   std::span<const double>(evaporation_ln_m_per_s),
+                   true,
+                   "K",
+                   "m/s"};
+  v.sigma_m = sigma_m;
+  v.width_m = width_m;
+  v.curvature_per_m = curvature_per_m;
+  v.below_ring_factor = below_ring_factor;
+  v.boundary_friction = boundary_friction;
+  v.regime_share = regime_share;
+  return v;
+}
+
+std::size_t RingTables::bytes() const noexcept {
+  std::size_t n =
+      asperity_ln_N_per_m.size() + viscosity_ln_Pa_s.size() + evaporation_ln_m_per_s.size();
+  for (const Face* f : {&upstroke, &downstroke}) {
+    n += f->film.size() + f->supply.size() + f->gas.size() + f->squeeze.size() + f->inlet.size() +
+         f->detach.size() + f->values.size() / 2;  // float values: half a double each
+  }
+  return n * sizeof(double);
+}
+
+std::vector<double> uniform_nodes(double lo, double hi, int n) {
+  std::vector<double> v(static_cast<std::size_t>(std::max(n, 1)));
+  if (n <= 1) {
+    v[0] = hi;
+    return v;
+  }
+  for (int i = 0; i < n; ++i) v[i] = lo + (hi - lo) * i / (n - 1);
+  v.back() = hi;
+  return v;
+}
+
+std::vector<double> cubic_nodes(int k_max) {
+  std::vector<double> v(static_cast<std::size_t>(k_max) + 1);
+  for (int k = 0; k <= k_max; ++k) {
+    const double t = static_cast<double>(k) / k_max;
+    v[k] = t * t * t;
+  }
+  return v;
+}
+
+std::vector<double> signed_cubic_nodes(int j_max) {
+  std::vector<double> v(2 * static_cast<std::size_t>(j_max) + 1);
+  for (int j = -j_max; j <= j_max; ++j) {
+    const double t = static_cast<double>(j) / j_max;
+    v[j + j_max] = t * t * t;
+  }
+  return v;
+}
+
+FaceSample sample_face(const FaceTableView& t, double X, double eta, double G,
+                       double S_hat) noexcept {
+  FaceSample out;
+  const Cell cx = locate(t.film, X);
+  const Cell cr = locate(t.supply, eta);
+  const Cell cg = locate(t.gas, G);
+  const Cell cs = locate(t.squeeze, S_hat);
+  out.out_of_range = !(X >= t.film.nodes.front() && X <= t.film.nodes.back());
+  const int nr = static_cast<int>(t.supply.nodes.size());
+  const int ng = static_cast<int>(t.gas.nodes.size());
+  const int ns = static_cast<int>(t.squeeze.nodes.size());
+  const int kr = nr > 1 ? 2 : 1, kg = ng > 1 ? 2 : 1, ks = ns > 1 ? 2 : 1;
+  const int kx = t.film.nodes.size() > 1 ? 2 : 1;
+  const double wx[2] = {1.0 - cx.w, cx.w}, dx[2] = {-cx.dw, cx.dw};
+  const double wr[2] = {1.0 - cr.w, cr.w}, dr[2] = {-cr.dw, cr.dw};
+  const double wg[2] = {1.0 - cg.w, cg.w}, dg[2] = {-cg.dw, cg.dw};
+  const double ws[2] = {1.0 - cs.w, cs.w}, ds[2] = {-cs.dw, cs.dw};
+  const float* v = t.values.data();
+  for (int a = 0; a < kx; ++a) {
+    for (int b = 0; b < kr; ++b) {
+      for (int c = 0; c < kg; ++c) {
+        const std::size_t row =
+            ((static_cast<std::size_t>(cx.i + a) * nr + (cr.i + b)) * ng + (cg.i + c)) * ns + cs.i;
+        for (int d = 0; d < ks; ++d) {
+          const float* p = v + (row + d) * kFaceQuantities;
+          const double wxr = wx[a] * wr[b];
+          const double wgs = wg[c] * ws[d];
+          const double w = wxr * wgs;
+          out.q[0] += w * p[0];
+          out.q[1] += w * p[1];
+          out.q[2] += w * p[2];
+          out.q[3] += w * p[3];
+          out.d_load_dX += dx[a] * wr[b] * wgs * p[0];
+          out.d_load_deta += wx[a] * dr[b] * wgs * p[0];
+          out.d_load_dG += wxr * dg[c] * ws[d] * p[0];
+          out.d_load_dS += wxr * wg[c] * ds[d] * p[0];
+        }
+      }
+    }
+  }
+  return out;
+}
+
+ColumnSample sample_column(const FaceTableView& t, std::span<const double> column, double X,
+                           double G, double S_hat) noexcept {
+  ColumnSample out;
+  const Cell cx = locate(t.film, X);
+  const Cell cg = locate(t.gas, G);
+  const Cell cs = locate(t.squeeze, S_hat);
+  const int ng = static_cast<int>(t.gas.nodes.size());
+  const int ns = static_cast<int>(t.squeeze.nodes.size());
+  const int kx = t.film.nodes.size() > 1 ? 2 : 1, kg = ng > 1 ? 2 : 1, ks = ns > 1 ? 2 : 1;
+  const double wx[2] = {1.0 - cx.w, cx.w}, dx[2] = {-cx.dw, cx.dw};
+  const double wg[2] = {1.0 - cg.w, cg.w}, dg[2] = {-cg.dw, cg.dw};
+  const double ws[2] = {1.0 - cs.w, cs.w}, ds[2] = {-cs.dw, cs.dw};
+  const double* v = column.data();
+  for (int a = 0; a < kx; ++a) {
+    for (int c = 0; c < kg; ++c) {
+      const std::size_t row = (static_cast<std::size_t>(cx.i + a) * ng + (cg.i + c)) * ns + cs.i;
+      for (int d = 0; d < ks; ++d) {
+        const double f = v[row + d];
+        out.value += wx[a] * wg[c] * ws[d] * f;
+        out.d_dX += dx[a] * wg[c] * ws[d] * f;
+        out.d_dG += wx[a] * dg[c] * ws[d] * f;
+        out.d_dS += wx[a] * wg[c] * ds[d] * f;
+      }
+    }
+  }
+  return out;
+}
+
+TableValue sample_uniform(const UniformTableView& t, double x) noexcept {
+  TableValue out;
+  const int n = static_cast<int>(t.values.size());
+  if (n == 0 || std::isnan(x)) {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    return {kNaN, kNaN, true};
+  }
+  if (n == 1) return {t.log_values ? std::exp(t.values[0]) : t.values[0], 0.0, true};
+  const double s = (x - t.x0) / t.dx;
+  double y = 0.0, dy = 0.0;
+  if (!(s >= 0.0)) {
+    y = t.values[0];
+    out.out_of_range = true;
+  } else if (!(s <= n - 1)) {
+    y = t.values[n - 1];
+    out.out_of_range = true;
+  } else {
+    const int i = std::min(static_cast<int>(s), n - 2);
+    const double w = s - i;
+    y = t.values[i] + w * (t.values[i + 1] - t.values[i]);
+    dy = (t.values[i + 1] - t.values[i]) / t.dx;
+  }
+  if (t.log_values) {
+    out.value = std::exp(y);
+    out.d_dx = out.value * dy;
+  } else {
+    out.value = y;
+    out.d_dx = dy;
+  }
+  return out;
+}
+
+TableValue asperity_load(const RingTablesView& t, double h_m) noexcept {
+  TableValue out;
+  if (!(t.sigma_m > 0.0)) return out;
+  const auto& a = t.asperity;
+  const int n = static_cast<int>(a.values.size());
+  if (n < 2) return out;
+  const double lambda = h_m / t.sigma_m;
+  const double s = (lambda - a.x0) / a.dx;
+  if (s > n - 1) return out;  // beyond the table: the section's F_a is 0 there
+  int i = 0;
+  double w = 0.0;
+  if (s < 0.0) {
+    i = 0;
+    w = s;  // continue the first interval's slope in ln F_a
+    out.out_of_range = true;
+  } else {
+    i = std::min(static_cast<int>(s), n - 2);
+    w = s - i;
+  }
+  const double slope = (a.values[i + 1] - a.values[i]) / a.dx;  // d ln F_a / dλ
+  out.value = std::exp(a.values[i] + w * (a.values[i + 1] - a.values[i]));
+  out.d_dx = out.value * slope / t.sigma_m;
+  return out;
+}
+
+ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c, double h_m,
+                               bool full) noexcept {
+  ReducedSection out;
+  const TableValue asp = asperity_load(t, h_m);
+  out.load_asperity_N_per_m = asp.value;
+  out.d_load_d_h = asp.d_dx;
+  const double sigma = t.sigma_m;
+  if (sigma > 0.0 && h_m <= sigma) {  // φx = 0: asperities only, no attached film
+    out.x1_over_b = 1.0;
+    return out;
+  }
+  const bool down = c.ring_velocity_m_per_s > 0.0;
+  const FaceTableView& face = down ? t.downstroke : t.upstroke;
+  const double u = std::abs(c.ring_velocity_m_per_s);
+  const double mu = c.viscosity_Pa_s;
+  double hdot = c.squeeze_rate_m_per_s, dhdot = 0.0;
+  if (c.time_step_s > 0.0) {
+    hdot = (h_m - c.previous_h_min_m) / c.time_step_s;
+    dhdot = 1.0 / c.time_step_s;
+  }
+  // Load scales (file comment): a = μU/(αh), c = μḣ/(αh)^{3/2}, g = p_top·b.
+  const double ah = t.curvature_per_m * h_m;
+  const double inv_ah = 1.0 / ah;
+  const double inv_sq = inv_ah / std::sqrt(ah);
+  const double a = mu * u * inv_ah;
+  const double da = -a / h_m;
+  double cs = mu * hdot * inv_sq;
+  const double dcs = -1.5 * cs / h_m + mu * dhdot * inv_sq;
+  const double g = c.pressure_top_Pa * t.width_m;
+  // |c| has a kink at ḣ = 0; at N = 0 (no source at all) take the approach side, the one on
+  // which a squeeze film carries load (and that the load balance moves to).
+  double sgn = cs > 0.0 ? 1.0 : -1.0;
+  double rest = a + std::abs(cs);  // a + |c| = (1 − G)·N, formed without cancellation
+  double n_src = rest + g;
+  if (!(n_src > 0.0)) {
+    cs = -0.0;
+    sgn = -1.0;
+    rest = 0.0;
+    n_src = 0.0;
+  }
+  const double dn = da + sgn * dcs;
+  const double dist = h_m / sigma - 1.0;
+  const double X = sigma > 0.0 ? std::log(dist) : face.film.nodes.back();
+  const double dX = sigma > 0.0 ? 1.0 / (h_m - sigma) : 0.0;
+  double G = 0.0, dG = 0.0, S = -1.0, dS = 0.0;
+  if (n_src > 0.0) {
+    G = g / n_src;
+    dG = -g * dn / (n_src * n_src);
+    if (rest > 0.0) {
+      S = cs / rest;
+      dS = (dcs * rest - cs * (da + sgn * dcs)) / (rest * rest);
+    } else {
+      S = 0.0;
+    }
+  }
+  // Supply coordinate ψ = U·h̄/q_fl with μq_fl = N·h·f_in and μU = a·α·h:
+  // ψ = (a/N)·α·h̄/f_in. Flooded (ψ = 1) when the supply covers the flooded film's intake.
+  // Then η = (ψ − ψ_det)/(1 − ψ_det); below ψ_det the film detaches.
+  double eta = 1.0, deta = 0.0;
+  const bool starving = !down && u > 0.0 && c.supplied_film_m > 0.0 &&
+                        std::isfinite(c.supplied_film_m) && n_src > 0.0;
+  if (starving) {
+    const ColumnSample in = sample_column(face, face.flooded_inlet, X, G, S);
+    if (in.value > 0.0) {
+      const double share = a / n_src;
+      const double dshare = (da * n_src - a * dn) / (n_src * n_src);
+      const double k = t.curvature_per_m * c.supplied_film_m;
+      const double psi = share * k / in.value;
+      if (psi < 1.0) {
+        const double dfin = in.d_dX * dX + in.d_dG * dG + in.d_dS * dS;
+        const double dpsi = k * (dshare * in.value - share * dfin) / (in.value * in.value);
+        const ColumnSample det = sample_column(face, face.detach_psi, X, G, S);
+        const double pd = std::clamp(det.value, 0.0, 1.0 - 1e-9);
+        if (psi < pd) {  // no attached film carries the supply: asperities only
+          out.detached = true;
+          out.x1_over_b = 1.0;
+          return out;
+        }
+        const double dpd = det.d_dX * dX + det.d_dG * dG + det.d_dS * dS;
+        const double span = 1.0 - pd;
+        eta = (psi - pd) / span;
+        deta = ((dpsi - dpd) * span + (psi - pd) * dpd) / (span * span);
+      }
+    }
+  }
+  const FaceSample fs = sample_face(face, X, eta, G, S);
+  out.out_of_range = fs.out_of_range;
+  const double f = fs.q[kLoad];
+  out.load_hydro_N_per_m = n_src * f;
+  double d_hydro = 0.0;
+  if (n_src > 0.0) {
+    d_hydro = dn * f + n_src * (fs.d_load_dX * dX + fs.d_load_deta * deta + fs.d_load_dG * dG +
+                                fs.d_load_dS * dS);
+  } else {
+    d_hydro = -std::abs(dcs) * f;  // approach side of the kink, N = −c
+  }
+  out.d_load_d_h += d_hydro;
+  if (!full) return out;
+  out.friction_viscous_N_per_m = u > 0.0 ? n_src * fs.q[kFriction] : 0.0;
+  out.x1_over_b = std::clamp(fs.q[kAttach], 0.0, 1.0);
+  out.film_left_m = a > 0.0 ? std::max(fs.q[kFilmLeft], 0.0) * h_m * n_src / a : 0.0;
+  return out;
+}
+
+}  // namespace ringguard::models

@@ -1,0 +1,100 @@
+// One reduced-estimator step for the optical engine's 91 ring nodes with the bore film state
+// (deposition, supply, lazy evaporation, rate refresh) and wear on the bore grid (issue 6
+// target: median ≤ 10 µs, p99.9 ≤ 25 µs; the sapphire sub-step adds ~1–2 µs). Each benchmark
+// iteration is one step at the next crank angle of a 10 kHz loop at 1500 rpm, so the figures
+// cover a whole cycle's mix of strokes and dead centres; the per-step distribution is printed
+// after the run (percentiles of individually timed steps).
+//   build/h-est-rel/tests/bench/ringguard_bench_ring_estimator
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "ringguard/models/ring_estimator.hpp"
+#include "ringguard/offline/cycle.hpp"
+#include "ringguard/offline/ring_tables.hpp"
+
+namespace {
+namespace m = ringguard::models;
+namespace o = ringguard::offline;
+
+struct Rig {
+  m::EngineConfig cfg;
+  m::RingTables tables;
+  m::RingEstimatorData data;
+  std::vector<double> film_t, bore_t;
+  Rig() {
+    cfg.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
+    cfg.ring.tangential_tension_N = 10.0;
+    cfg.numerics.nodes_across = 31;  // table generation speed only; the step cost is the same
+    tables = o::generate_ring_tables(cfg);
+    data = o::make_ring_estimator_data(cfg);
+    film_t.assign(data.geometry.nodes, 343.15);
+    bore_t.assign(static_cast<std::size_t>(data.geometry.nodes) * data.geometry.bore_axial_nodes,
+                  340.0);
+  }
+};
+
+Rig& rig() {
+  static Rig r;
+  return r;
+}
+
+void run(benchmark::State& state, bool coupled) {
+  Rig& r = rig();
+  m::RingEstimatorSettings s;
+  s.coupled = coupled;
+  const m::RingEstimatorModel model(r.tables.view(), r.data.view(), s);
+  m::RingEstimator est(model);
+  m::RingEstimatorInputs in;
+  in.time_step_s = 1e-4;
+  in.speed_rpm = 1500.0;
+  in.film_temperature_K = r.film_t;
+  in.bore_temperature_K = r.bore_t;
+  const double dtheta = 6.0 * in.speed_rpm * in.time_step_s;
+  const int steps_per_cycle = static_cast<int>(720.0 / dtheta + 0.5);
+  std::vector<double> p_cyl(steps_per_cycle);
+  for (int k = 0; k < steps_per_cycle; ++k) p_cyl[k] = o::cylinder_pressure_Pa(r.cfg, k * dtheta);
+  // Warm up: three cycles so the bore film carries its periodic state.
+  long k = 0;
+  auto one = [&]() {
+    const int j = static_cast<int>(k % steps_per_cycle);
+    in.crank_deg = j * dtheta;
+    in.cylinder_pressure_Pa = in.back_pressure_Pa = p_cyl[j];
+    ++k;
+    return est.step(in);
+  };
+  for (int w = 0; w < 3 * steps_per_cycle; ++w) (void)one();
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  long evals = 0, its = 0, n = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const m::EstimatorStatus st = one();
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(st);
+    if (us.size() < us.capacity())
+      us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    evals += est.local_evaluations();
+    its += est.coupling_iterations();
+    ++n;
+  }
+  std::sort(us.begin(), us.end());
+  auto q = [&](double f) { return us[static_cast<std::size_t>(f * (us.size() - 1))]; };
+  state.counters["median_us"] = q(0.5);
+  state.counters["p99_us"] = q(0.99);
+  state.counters["p999_us"] = q(0.999);
+  state.counters["max_us"] = us.back();
+  state.counters["evals_per_step"] = static_cast<double>(evals) / static_cast<double>(n);
+  state.counters["coupling_its"] = static_cast<double>(its) / static_cast<double>(n);
+  std::printf("%s: %zu steps timed: median %.2f us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
+              coupled ? "coupled" : "uncoupled", us.size(), q(0.5), q(0.99), q(0.999), us.back());
+}
+
+void BM_RingEstimatorStepCoupled(benchmark::State& s) { run(s, true); }
+void BM_RingEstimatorStepUncoupled(benchmark::State& s) { run(s, false); }
+BENCHMARK(BM_RingEstimatorStepCoupled)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+BENCHMARK(BM_RingEstimatorStepUncoupled)->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+}  // namespace
