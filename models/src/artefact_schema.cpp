@@ -496,7 +496,7 @@ std::string range_text(const DatasetSpec& s) {
          "]";
 }
 
-SchemaFinding fault(SchemaFault f, std::string_view path, std::string msg) {
+SchemaFinding fault(SchemaFault f, std::string_view path, const std::string& msg) {
   return {f, std::string(path), std::string(path) + ": " + msg};
 }
 

@@ -45,8 +45,8 @@ Fixture& fixture() {
         "stress-correction entries; built in %.1f s\n",
         g.n_theta, g.n_z, g.n_r, x.m.fe->node_count(), r.zone_count, r.intermediate_order, r.order,
         static_cast<int>(r.node_output.rows()), r.surface_outputs.size(),
-        r.wall_inner_outputs.size(), static_cast<int>(r.camera_output.rows()),
-        r.stress_point_count, r.stress_corr_Pa_per_K.size(), x.m.build_s);
+        r.wall_inner_outputs.size(), static_cast<int>(r.camera_output.rows()), r.stress_point_count,
+        r.stress_corr_Pa_per_K.size(), x.m.build_s);
     return x;
   }();
   return f;
