@@ -512,6 +512,10 @@ ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
         proj = std::max(proj, std::abs(zoned_fields[sz(k)][nd] - coarse[sz(k)][nd]));
         red = std::max(red, std::abs(node_t[sz(out)] - zoned_fields[sz(k)][nd]));
       }
+      const Eigen::VectorXd s_zoned = m.outputs.stress.stress_Pa(zoned_fields[sz(k)]);
+      const double s_red = (s_zoned - s_rom).cwiseAbs().maxCoeff();
+      r.stress_reduction_error_Pa.push_back(s_red);
+      r.max_stress_reduction_error_Pa = std::max(r.max_stress_reduction_error_Pa, s_red);
       r.zone_projection_K[sz(k)] = proj;
       r.reduction_error_K.push_back(red);
       r.max_zone_projection_K = std::max(r.max_zone_projection_K, proj);
@@ -585,6 +589,7 @@ void write_thermal_h5(const std::string& path, const SapphireModel& m,
   w.attribute("/", "max_stress_error_Pa", r.max_stress_error_Pa);
   w.attribute("/", "max_zone_projection_K", r.max_zone_projection_K);
   w.attribute("/", "max_reduction_error_K", r.max_reduction_error_K);
+  w.attribute("/", "max_stress_reduction_error_Pa", r.max_stress_reduction_error_Pa);
   w.attribute("/", "friction_power_W", r.friction_power_W);
   w.attribute("/", "gas_heat_in_W", r.gas_heat_in_W);
 
@@ -625,6 +630,8 @@ void write_thermal_h5(const std::string& path, const SapphireModel& m,
        "max |FE with zone-mean friction - FE with the exact map| (both at dt)");
   hist("reduction_error_K", r.reduction_error_K, "K",
        "max |reduced - FE with zone-mean friction (at dt)|");
+  hist("stress_reduction_error_Pa", r.stress_reduction_error_Pa, "Pa",
+       "max |reduced - FE with zone-mean friction| of the stress components");
   hist("richardson_change_K", r.richardson_change_K, "K",
        "max |truth - backward Euler at dt/2|: the truth's time-step uncertainty");
 

@@ -176,7 +176,8 @@ int run_thermal(const ThermalOptions& o) {
         "\"final_risk_criterion\": \"%s\"},\n"
         " \"difference\": {\"bore_K\": %.6f, \"bore_rel_rise\": %.6f, \"wall_dT_K\": %.6f, "
         "\"stress_Pa\": %.6e, \"stress_rel_peak\": %.6f},\n"
-        " \"zone_projection_K\": %.6f, \"reduction_error_K\": %.6f,\n"
+        " \"zone_projection_K\": %.6f, \"reduction_error_K\": %.6f, "
+        "\"stress_reduction_error_Pa\": %.6e,\n"
         " \"richardson_change_K\": %.6f, \"fe_steps\": %d,\n"
         " \"timing_s\": {\"cycle\": %.3f, \"model_build\": %.3f, \"fe\": %.3f, \"rom\": %.3f}}\n",
         o.config.c_str(), hash.c_str(), o.output.c_str(), g.n_theta, g.n_z, g.n_r,
@@ -189,8 +190,8 @@ int run_thermal(const ThermalOptions& o) {
         r.rom_max_wall_dT_K[last], r.rom_max_principal_Pa[last], r.rom_risk_index[last],
         criterion_name(r.rom_risk_criterion[last]), r.max_bore_error_K, r.max_bore_error_K / rise,
         r.max_wall_error_K, r.max_stress_error_Pa, r.max_stress_error_Pa / peak_s,
-        r.max_zone_projection_K, r.max_reduction_error_K, rich, r.fe_steps, cycle.wall_s,
-        model.build_s, r.fe_s, r.rom_s);
+        r.max_zone_projection_K, r.max_reduction_error_K, r.max_stress_reduction_error_Pa, rich,
+        r.fe_steps, cycle.wall_s, model.build_s, r.fe_s, r.rom_s);
     return 0;
   }
   std::printf("%s (%s): sapphire cylinder, friction heat on at t = 0 for %.0f s (x %.2f)\n",
@@ -226,8 +227,10 @@ int run_thermal(const ThermalOptions& o) {
       r.max_stress_error_Pa / 1e6, 100.0 * r.max_stress_error_Pa / peak_s, r.peak_stress_Pa / 1e6);
   std::printf(
       "  bore difference split: friction as zone means instead of the exact map %.3f K (FE vs "
-      "FE), reduction %.3f K (reduced vs that FE)\n",
-      r.max_zone_projection_K, r.max_reduction_error_K);
+      "FE), reduction %.3f K (reduced vs that FE); stress reduction %.3f MPa (%.2f %% of the "
+      "peak)\n",
+      r.max_zone_projection_K, r.max_reduction_error_K, r.max_stress_reduction_error_Pa / 1e6,
+      100.0 * r.max_stress_reduction_error_Pa / peak_s);
   std::printf("  FE time-step uncertainty (Richardson change) %.3f K\n", rich);
   std::printf("  time              cycle %.1f s, model build %.1f s, FE %.1f s, reduced %.2f s\n",
               cycle.wall_s, model.build_s, r.fe_s, r.rom_s);

@@ -104,7 +104,9 @@ struct SapphireModelOptions {
   bool reference_at_design{true};
   /// Stress-correction entries below this × the row's largest are dropped: the correction
   /// of a surface node's transform error acts locally, and the dense map would cost more
-  /// online than the rest of the step. Measured effect: `ringguard thermal` reports it.
+  /// online than the rest of the step. Measured on the coarse optical engine with friction
+  /// × 20 (tests/integration/test_cli_thermal.py's case): stress reduction error 0.482 MPa
+  /// with 1e-3 and with 1e-6 alike.
   double stress_drop_tolerance{1e-3};
   double expansion_per_K{7.7e-6};  ///< α (1/K), see ThermoElasticMaterial
   EndCondition stress_ends{EndCondition::kFree};
@@ -173,6 +175,9 @@ struct ThermalScenarioResult {
   /// reduction = max |reduced − FE(zones)| (includes the FE's Δt error), on the grid.
   std::vector<double> zone_projection_K, reduction_error_K;
   double max_zone_projection_K{0.0}, max_reduction_error_K{0.0};
+  /// The same split for the stresses: max |reduced − FE(zones)| over the components (Pa).
+  std::vector<double> stress_reduction_error_Pa;
+  double max_stress_reduction_error_Pa{0.0};
   // Summary.
   double initial_max_bore_K{0.0};
   double peak_rise_K{0.0};     ///< max over t, grid of T_fe − T_fe(0)
@@ -225,7 +230,8 @@ struct ThermalFileInfo {
 ///         rom_max_wall_dT_K, fe_max_principal_Pa, rom_max_principal_Pa, fe_risk_index,
 ///         rom_risk_index, fe_risk_criterion (int32, models::RiskCriterion),
 ///         rom_risk_criterion, bore_error_K, wall_error_K, stress_error_Pa,
-///         zone_projection_K, reduction_error_K, richardson_change_K
+///         zone_projection_K, reduction_error_K, stress_reduction_error_Pa,
+///         richardson_change_K
 ///   /final/fe_bore_K [Nz1×Nθ], fe_outer_K, rom_bore_K, rom_outer_K, fe_bore_hoop_Pa,
 ///         fe_bore_axial_Pa, fe_outer_hoop_Pa, fe_outer_axial_Pa, fe_bore_principal_Pa,
 ///         fe_outer_principal_Pa
