@@ -44,6 +44,29 @@ Eigen::MatrixXd bending_projector(int n) {
 }
 }  // namespace
 
+ConfiguredRing configured_ring(const models::EngineConfig& cfg) {
+  const auto& geo = cfg.geometry;
+  const auto& ring = cfg.ring;
+  const int n = cfg.numerics.nodes_around;
+  const double b = ring.axial_width_m;
+  const RingSection sec = RingSection::for_bore(geo.bore_m, b, ring.radial_thickness_m,
+                                                ring.youngs_modulus_Pa, ring.poisson_ratio);
+  RingFeOptions fe_options;
+  fe_options.topology = ring.topology == models::RingTopology::kClosed
+                            ? RingTopology::kClosed
+                            : RingTopology::kSplitAtAntiThrust;
+  const RingFe fe(sec, n, fe_options);
+  double p_e = ring.elastic_pressure_Pa;
+  if (!(p_e > 0.0)) {
+    p_e = ring.tangential_tension_N > 0.0
+              ? RingFe::elastic_pressure_from_tension(ring.tangential_tension_N, b, geo.bore_m)
+              : RingFe::elastic_pressure_from_free_gap(ring.free_gap_m, sec, geo.bore_m);
+  }
+  const Eigen::MatrixXd proj = bending_projector(n);
+  Eigen::MatrixXd cmat = proj * fe.compliance() * proj;
+  return ConfiguredRing{fe, p_e, std::move(cmat)};
+}
+
 double cylinder_pressure_Pa(const models::EngineConfig& c, double crank_deg) {
   const double th = std::fmod(std::fmod(crank_deg, 720.0) + 720.0, 720.0);
   const auto& op = c.operating;
@@ -94,21 +117,10 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
   const double stroke = models::stroke_m(g);
 
   // Ring: FE compliance (bending only) and the elastic pressure of its tension.
-  const RingSection sec = RingSection::for_bore(geo.bore_m, b, ring.radial_thickness_m,
-                                                ring.youngs_modulus_Pa, ring.poisson_ratio);
-  RingFeOptions fe_options;
-  fe_options.topology = ring.topology == models::RingTopology::kClosed
-                            ? RingTopology::kClosed
-                            : RingTopology::kSplitAtAntiThrust;
-  const RingFe fe(sec, n, fe_options);
-  double p_e = ring.elastic_pressure_Pa;
-  if (!(p_e > 0.0)) {
-    p_e = ring.tangential_tension_N > 0.0
-              ? RingFe::elastic_pressure_from_tension(ring.tangential_tension_N, b, geo.bore_m)
-              : RingFe::elastic_pressure_from_free_gap(ring.free_gap_m, sec, geo.bore_m);
-  }
-  const Eigen::MatrixXd proj = bending_projector(n);
-  const Eigen::MatrixXd cmat = proj * fe.compliance() * proj;
+  const ConfiguredRing cr = configured_ring(cfg);
+  const RingFe& fe = cr.fe;
+  const double p_e = cr.elastic_pressure_Pa;
+  const Eigen::MatrixXd& cmat = cr.bending_compliance_m_per_N_per_m;
 
   CycleResult res;
   res.nodes = n;

@@ -19,6 +19,7 @@
 #include "ringguard/models/kinematics.hpp"
 #include "ringguard/models/lubricant.hpp"
 #include "ringguard/models/ring_section.hpp"
+#include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/ring_fe.hpp"
 
 namespace ringguard::offline {
@@ -339,28 +340,11 @@ models::RingEstimatorData make_ring_estimator_data(const models::EngineConfig& c
   const int n = cfg.numerics.nodes_around;
   const double b = ring.axial_width_m;
   const models::CrankGeometry crank{0.5 * geo.stroke_m, geo.conrod_m, geo.pin_offset_m};
-  // As cycle.cpp: FE compliance projected on the bending modes, p_e from tension or gap.
-  const RingSection sec = RingSection::for_bore(geo.bore_m, b, ring.radial_thickness_m,
-                                                ring.youngs_modulus_Pa, ring.poisson_ratio);
-  RingFeOptions fe_options;
-  fe_options.topology = ring.topology == models::RingTopology::kClosed
-                            ? RingTopology::kClosed
-                            : RingTopology::kSplitAtAntiThrust;
-  const RingFe fe(sec, n, fe_options);
-  double p_e = ring.elastic_pressure_Pa;
-  if (!(p_e > 0.0)) {
-    p_e = ring.tangential_tension_N > 0.0
-              ? RingFe::elastic_pressure_from_tension(ring.tangential_tension_N, b, geo.bore_m)
-              : RingFe::elastic_pressure_from_free_gap(ring.free_gap_m, sec, geo.bore_m);
-  }
-  Eigen::MatrixXd proj = Eigen::MatrixXd::Identity(n, n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const double a = kTwoPi * i / n, c = kTwoPi * j / n;
-      proj(i, j) -= (1.0 + 2.0 * (std::cos(a) * std::cos(c) + std::sin(a) * std::sin(c))) / n;
-    }
-  }
-  const Eigen::MatrixXd cmat = proj * fe.compliance() * proj;
+  // The ring exactly as the cycle solve models it (cycle.hpp configured_ring()).
+  const ConfiguredRing cr = configured_ring(cfg);
+  const RingFe& fe = cr.fe;
+  const double p_e = cr.elastic_pressure_Pa;
+  const Eigen::MatrixXd& cmat = cr.bending_compliance_m_per_N_per_m;
 
   models::RingEstimatorData d;
   auto& g = d.geometry;

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "ringguard/models/engine_config.hpp"
+#include "ringguard/offline/ring_fe.hpp"
 
 namespace ringguard::offline {
 
@@ -76,6 +77,19 @@ struct CycleResult {
   long section_solves{0};                          ///< section solves (film or load), all cycles
   long film_evaluations{0};                        ///< Reynolds + asperity evaluations inside them
 };
+
+/// The top ring of a configuration as the cycle solve models it — shared with everything
+/// that must agree with it (the ring tables of the reduced estimator): the ring FE (section
+/// for the bore, topology), the elastic pressure p_e (ring.elastic_pressure_Pa, else from
+/// the tangential tension, else from the free gap) and the bending compliance P C P on the
+/// nodes_around grid, P removing the n = 0, 1 content (the floating ring's mean radius and
+/// translation). Requires a configuration that validate() accepts.
+struct ConfiguredRing {
+  RingFe fe;
+  double elastic_pressure_Pa{0.0};
+  Eigen::MatrixXd bending_compliance_m_per_N_per_m;
+};
+[[nodiscard]] ConfiguredRing configured_ring(const models::EngineConfig& cfg);
 
 /// Runs cycles of the configured engine. Throws std::invalid_argument for a configuration
 /// that validate() rejects (message lists the issues).
