@@ -463,7 +463,13 @@ std::string num(double v) {
 
 // Multi-index "[i, j]" of flat index k in C order.
 std::string index_text(std::span<const std::uint64_t> dims, std::uint64_t k) {
-  if (dims.size() <= 1) return "[" + std::to_string(k) + "]";
+  if (dims.size() <= 1) {
+    // Appended, not "[" + …: GCC 12 at -O3 warns falsely (-Wrestrict, bug 105329) on that.
+    std::string out("[");
+    out.append(std::to_string(k));
+    out.push_back(']');
+    return out;
+  }
   std::vector<std::uint64_t> idx(dims.size());
   for (std::size_t a = dims.size(); a-- > 0;) {
     idx[a] = dims[a] == 0 ? 0 : k % dims[a];
