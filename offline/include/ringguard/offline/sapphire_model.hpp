@@ -104,10 +104,12 @@ struct SapphireModelOptions {
   bool reference_at_design{true};
   /// Stress-correction entries below this × the row's largest are dropped: the correction
   /// of a surface node's transform error acts locally, and the dense map would cost more
-  /// online than the rest of the step. Measured on the coarse optical engine with friction
-  /// × 20 (tests/integration/test_cli_thermal.py's case): stress reduction error 0.482 MPa
-  /// with 1e-3 and with 1e-6 alike.
-  double stress_drop_tolerance{1e-3};
+  /// online than the rest of the step. Measured: the moving-ring test (46 K rise, 12 × 10 ×
+  /// 3 mesh, real stress FE) gives 1.60 % of the peak stress with 1e-6 and with 3e-2; the
+  /// coarse optical engine with friction × 20 (tests/integration/test_cli_thermal.py's case)
+  /// 0.482 MPa with 1e-6, 1e-3, 3e-2 and 1e-1 alike; on the optical engine's 72 × 60 × 4
+  /// model 1e-3 kept 74 187 entries and cost about half of the 139 µs online step.
+  double stress_drop_tolerance{3e-2};
   double expansion_per_K{7.7e-6};  ///< α (1/K), see ThermoElasticMaterial
   EndCondition stress_ends{EndCondition::kFree};
 };
