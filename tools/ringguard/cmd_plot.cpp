@@ -1,4 +1,4 @@
-// `ringguard plot`: figures of a `ringguard cycle` result, drawn by
+// `ringguard plot`: figures of a `ringguard cycle` result or a `ringguard thermal` file, drawn by
 // tools/plot/ringguard_plot.py with matplotlib through /usr/bin/python3 (Debian's
 // python3-matplotlib/h5py/numpy are visible to that interpreter only). The script's path is
 // compiled in (the source tree's tools/plot/); RINGGUARD_PLOT_SCRIPT overrides it.
@@ -66,10 +66,11 @@ void add_plot(CLI::App& app, int& exit_code) {
   auto opts = std::make_shared<PlotOptions>();
   CLI::App* sub = app.add_subcommand(
       "plot",
-      "PNG figures of a `ringguard cycle` result (matplotlib via /usr/bin/python3): film vs "
+      "PNG figures (matplotlib via /usr/bin/python3) of a `ringguard cycle` result: film vs "
       "crank angle, film around the ring, regime map, bore wear map, bore film at top-ring "
-      "reversal.");
-  sub->add_option("input", opts->input, "HDF5 result of `ringguard cycle`")
+      "reversal; or of a `ringguard thermal` file: FE vs reduced-model histories, bore "
+      "temperature, through-wall dT and stress maps.");
+  sub->add_option("input", opts->input, "HDF5 file of `ringguard cycle` or `ringguard thermal`")
       ->required()
       ->check(CLI::ExistingFile);
   sub->add_option("-o,--output", opts->output_dir, "folder to write the PNG files into")
