@@ -32,10 +32,6 @@ std::size_t sz(int i) { return static_cast<std::size_t>(i); }
 // Tributary weight along z of bore row j (end rows half).
 double row_weight(const CylinderGeometry& g, int j) { return (j == 0 || j == g.n_z) ? 0.5 : 1.0; }
 
-bool pattern_scale_nonzero(const std::vector<double>& q) {
-  return std::any_of(q.begin(), q.end(), [](double v) { return v != 0.0; });
-}
-
 }  // namespace
 
 StressOutputMap cylinder_stress_outputs(const CylinderThermalFe& fe,
@@ -147,8 +143,8 @@ SapphireModelSetup sapphire_model_setup(const models::EngineConfig& cfg, const G
   }
   // The gas side's axial variation as the pattern input (a motored engine's T̄(z) is not
   // uniform: low positions see the gas only around BDC, when it is cool).
-  s.zones.pattern_W_per_m2.clear();
-  if (pattern_scale_nonzero(s.gas_flux_W_per_m2)) s.zones.pattern_W_per_m2 = s.gas_flux_W_per_m2;
+  s.zones.pattern_W_per_m2 = s.gas_flux_W_per_m2;
+  if (pattern_scale_W_per_m2(s.zones) == 0.0) s.zones.pattern_W_per_m2.clear();
   s.grid_stride = options.grid_stride;
   s.wall_stride = options.wall_stride;
   const auto& sc = cfg.sapphire;
@@ -204,9 +200,10 @@ SapphireModel build_sapphire_model(SapphireModelSetup setup,
   ThermalRomOptions rom_opt = s.rom;
   {
     ThermalSolveReport rep;
-    const Eigen::VectorXd t = m.fe->solve_steady(
+    m.design_steady_K = m.fe->solve_steady(
         Eigen::VectorXd::Constant(m.fe->node_count(), s.rom.reference_temp_K), &rep);
     if (!rep.converged) throw std::runtime_error("sapphire model: steady state did not converge");
+    const Eigen::VectorXd& t = m.design_steady_K;
     const CylinderGeometry& g = s.geometry;
     double inner = 0.0, outer = 0.0, w_io = 0.0, end0 = 0.0, endl = 0.0;
     for (int j = 0; j <= g.n_z; ++j) {
@@ -249,17 +246,6 @@ struct FeRisk {
   int criterion{static_cast<int>(models::RiskCriterion::kNone)};
 };
 
-double held_strength(const SapphireLimitsConfig& l, double t_K) {
-  const auto& x = l.strength_temps_K;
-  const auto& y = l.strength_Pa;
-  if (t_K <= x.front()) return y.front();
-  if (t_K >= x.back()) return y.back();
-  const auto it = std::upper_bound(x.begin(), x.end(), t_K);
-  const std::size_t i = static_cast<std::size_t>(it - x.begin());
-  const double w = (t_K - x[i - 1]) / (x[i] - x[i - 1]);
-  return y[i - 1] + w * (y[i] - y[i - 1]);
-}
-
 FeRisk fe_risk(const SapphireModel& m, const Eigen::VectorXd& t, const Eigen::VectorXd& stress,
                const Eigen::VectorXd* prev, double interval_s) {
   const auto& l = m.setup.limits.limits;
@@ -283,11 +269,11 @@ FeRisk fe_risk(const SapphireModel& m, const Eigen::VectorXd& t, const Eigen::Ve
              l.wall_dT_limit_K,
          models::RiskCriterion::kWallTemperatureDifference);
   }
+  // Held at the table's ends, as online and as the configuration's Table1D.
+  const models::Table1D strength{m.setup.limits.strength_temps_K, m.setup.limits.strength_Pa};
   for (int p = 0; p < m.outputs.stress.point_count; ++p) {
     const double s1 = surface_max_principal_Pa(stress[3 * p], stress[3 * p + 1], stress[3 * p + 2]);
-    const double allow =
-        held_strength(m.setup.limits, t[m.outputs.stress.temperature_node[sz(p)]]) /
-        l.safety_factor;
+    const double allow = strength.at(t[m.outputs.stress.temperature_node[sz(p)]]) / l.safety_factor;
     take(std::max(s1, 0.0) / allow, models::RiskCriterion::kThermalStress);
   }
   return r;
@@ -379,11 +365,7 @@ ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
   auto t_fe = Clock::now();
   CylinderThermalFe fe = *m.fe;
   fe.set_bcs(gas_only);
-  ThermalSolveReport rep;
-  const Eigen::VectorXd start =
-      fe.solve_steady(Eigen::VectorXd::Constant(fe.node_count(), m.rom.reference_temp_K), &rep);
-  if (!rep.converged)
-    throw std::runtime_error("thermal scenario: the initial steady state did not converge");
+  const Eigen::VectorXd& start = m.design_steady_K;  // the gas side alone, as built
   {
     const SurfaceHeatFlows hf = fe.heat_flows(start);
     r.gas_heat_in_W = hf.flux_in_W - hf.convection_out_inner_W;  // ∫ h̄(z)(T̄(z) − T) dA
@@ -431,19 +413,8 @@ ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
       if (z >= 0 && z < n_grid) zoned.inner.flux_node_W_per_m2[q] += u_fric[z];
     }
     fe.set_bcs(zoned);
-    Eigen::VectorXd t = start;
     r.zone_projection_K.assign(sz(outputs_n + 1), 0.0);
-    zoned_fields.push_back(t);
-    for (int k = 0; k < outputs_n; ++k) {
-      for (int s = 0; s < steps_per_out; ++s) {
-        ThermalSolveReport sr;
-        t = fe.step(t, dt, &sr);
-        if (!sr.converged) throw std::runtime_error("thermal scenario: FE step did not converge");
-        ++r.fe_steps;
-        if (progress) progress(++done, total_steps);
-      }
-      zoned_fields.push_back(t);
-    }
+    march(1, zoned_fields);
   }
   r.fe_s = seconds_since(t_fe);
 

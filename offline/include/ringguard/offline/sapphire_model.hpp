@@ -142,7 +142,9 @@ struct SapphireModel {
   std::vector<int> zone_of_node;
   ThermalRom rom;
   std::unique_ptr<ThermalRomOnline> online;
-  Eigen::VectorXd gas_zone_flux_W_per_m2;  ///< zone means of q_gas
+  Eigen::VectorXd gas_zone_flux_W_per_m2;  ///< reduced-model inputs of the gas side alone
+  Eigen::VectorXd design_steady_K;         ///< FE steady state of the gas side alone (K): the film
+                                           ///< wall temperatures, T_ref and the scenario's start
   double build_s{0.0};                     ///< wall time of the reduction (s)
 };
 
