@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "ring_test_config.hpp"
 #include "ringguard/offline/estimator_validation.hpp"
 #include "ringguard/offline/ring_tables.hpp"
 
@@ -17,27 +18,10 @@ namespace {
 namespace m = ringguard::models;
 namespace o = ringguard::offline;
 
-m::EngineConfig coarse(int nodes_around) {
-  m::EngineConfig c;
-  c.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
-  c.ring.tangential_tension_N = 10.0;
-  c.numerics.nodes_around = nodes_around;
-  c.numerics.nodes_across = 31;
-  c.numerics.crank_step_deg = 2.0;
-  c.numerics.bore_axial_nodes = 60;
-  c.numerics.max_cycles = 4;
-  return c;
-}
+using ringguard::test::table_grid_from_env;
 
-// Grid studies: RINGGUARD_TABLE_GRID="film_nodes,supply_nodes,gas_intervals,squeeze_intervals"
-// overrides the default grid (the defaults are what the assertions are about).
-o::RingTableGrid grid_from_env() {
-  o::RingTableGrid g;
-  if (const char* e = std::getenv("RINGGUARD_TABLE_GRID")) {
-    (void)std::sscanf(e, "%d,%d,%d,%d", &g.film_nodes, &g.supply_nodes, &g.gas_intervals,
-                      &g.squeeze_intervals);
-  }
-  return g;
+m::EngineConfig coarse(int nodes_around = 31) {
+  return ringguard::test::coarse_ring_config(nodes_around);
 }
 
 void print(const o::ValidationReport& r) {
@@ -70,7 +54,7 @@ void print(const o::ValidationReport& r) {
 TEST(RingEstimatorAccuracy, HeldOutPointsMeetTheTargets) {
   const m::EngineConfig base = coarse(31);
   o::RingTableReport rep;
-  const m::RingTables tables = o::generate_ring_tables(base, grid_from_env(), {}, 0, &rep);
+  const m::RingTables tables = o::generate_ring_tables(base, table_grid_from_env(), {}, 0, &rep);
   std::printf("tables: %zu solves in %.2f s, %.2f MiB\n", rep.solves, rep.wall_s,
               tables.bytes() / 1048576.0);
   std::vector<o::HeldOutPoint> points(2);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "no_alloc.hpp"
+#include "ring_test_config.hpp"
 #include "ringguard/models/evaporation.hpp"
 #include "ringguard/models/lubricant.hpp"
 #include "ringguard/models/ring_estimator.hpp"
@@ -31,33 +32,16 @@ namespace m = ringguard::models;
 namespace o = ringguard::offline;
 
 // The optical engine (struct defaults) with the coarse face grid the cycle tests use.
-m::EngineConfig coarse() {
-  m::EngineConfig c;
-  c.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
-  c.ring.tangential_tension_N = 10.0;
-  c.numerics.nodes_around = 31;
-  c.numerics.nodes_across = 31;
-  c.numerics.crank_step_deg = 2.0;
-  c.numerics.bore_axial_nodes = 60;
-  c.numerics.max_cycles = 4;
-  return c;
-}
+using ringguard::test::table_grid_from_env;
 
-// Grid studies: RINGGUARD_TABLE_GRID="film_nodes,supply_nodes,gas_intervals,squeeze_intervals"
-// overrides the default grid (the defaults are what the assertions are about).
-o::RingTableGrid grid_from_env() {
-  o::RingTableGrid g;
-  if (const char* e = std::getenv("RINGGUARD_TABLE_GRID")) {
-    (void)std::sscanf(e, "%d,%d,%d,%d", &g.film_nodes, &g.supply_nodes, &g.gas_intervals,
-                      &g.squeeze_intervals);
-  }
-  return g;
+m::EngineConfig coarse(int nodes_around = 31) {
+  return ringguard::test::coarse_ring_config(nodes_around);
 }
 
 const m::RingTables& tables() {
   static const m::RingTables t = [] {
     o::RingTableReport rep;
-    m::RingTables r = o::generate_ring_tables(coarse(), grid_from_env(), {}, 0, &rep);
+    m::RingTables r = o::generate_ring_tables(coarse(), table_grid_from_env(), {}, 0, &rep);
     std::printf("ring tables: %zu section solves (%zu warnings) in %.2f s, %.2f MiB\n", rep.solves,
                 rep.warnings, rep.wall_s, r.bytes() / 1048576.0);
     return r;
