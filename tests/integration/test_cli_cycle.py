@@ -9,13 +9,15 @@ output: clear message, exit code, no half-written file left behind).
 """
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cli_common  # noqa: E402
 
 RG, SRC = sys.argv[1], sys.argv[2]
 failures = []
@@ -32,16 +34,7 @@ def text(x):
 
 
 def coarse_config(tmp, extra=None, name="coarse.toml"):
-    text = open(os.path.join(SRC, "tools/configs/optical_engine.toml")).read()
-    subs = {"crank_step_deg": "4.0", "nodes_around": "21", "nodes_across": "31",
-            "bore_axial_nodes": "40", "max_cycles": "2"}
-    subs.update(extra or {})
-    for key, value in subs.items():
-        text, n = re.subn(r"(?m)^%s\s*=\s*[^#\n]*" % key, "%s = %s " % (key, value), text)
-        assert n == 1, key
-    path = os.path.join(tmp, name)
-    open(path, "w").write(text)
-    return path
+    return cli_common.coarse_config(SRC, tmp, extra, name)
 
 
 with tempfile.TemporaryDirectory() as tmp:

@@ -19,13 +19,15 @@ with a scuffing-level friction (x 20) and checks:
 """
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import cli_common  # noqa: E402
 
 RG, SRC = sys.argv[1], sys.argv[2]
 failures = []
@@ -42,16 +44,8 @@ def text(x):
 
 
 def coarse_config(tmp):
-    t = open(os.path.join(SRC, "tools/configs/optical_engine.toml")).read()
-    subs = {"crank_step_deg": "4.0", "nodes_around": "21", "nodes_across": "31",
-            "bore_axial_nodes": "40", "max_cycles": "2", "mesh_n_theta": "24", "mesh_n_z": "20",
-            "mesh_n_r": "3", "thermal_time_step_s": "1.0"}
-    for key, value in subs.items():
-        t, n = re.subn(r"(?m)^%s\s*=\s*[^#\n]*" % key, "%s = %s " % (key, value), t)
-        assert n == 1, key
-    path = os.path.join(tmp, "coarse.toml")
-    open(path, "w").write(t)
-    return path
+    return cli_common.coarse_config(SRC, tmp, {"mesh_n_theta": "24", "mesh_n_z": "20",
+                                              "mesh_n_r": "3", "thermal_time_step_s": "1.0"})
 
 
 with tempfile.TemporaryDirectory() as tmp:
