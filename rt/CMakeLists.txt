@@ -5,6 +5,11 @@ find_package(HDF5 REQUIRED COMPONENTS C)  # the artefact loader, at start-up onl
 add_library(ringguard_rt STATIC
   src/host_capabilities.cpp
   src/artefact.cpp
+  src/clock.cpp
+  src/inputs.cpp
+  src/crank_tracker.cpp
+  src/loop_stats.cpp
+  src/guard.cpp
 )
 add_library(ringguard::rt ALIAS ringguard_rt)
 target_include_directories(ringguard_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

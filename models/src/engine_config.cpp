@@ -9,6 +9,7 @@
 #include "ringguard/models/engine_config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -591,6 +592,223 @@ void check_sapphire(Checker& ck, const SapphireConfig& s, const EngineGeometry& 
   }
 }
 
+// ---------------------------------------------------------------------------------------
+// The real-time sections.
+
+const char* level_name(GuardLevel l) {
+  switch (l) {
+    case GuardLevel::kOk:
+      return "ok";
+    case GuardLevel::kWarn:
+      return "warn";
+    case GuardLevel::kAlarm:
+      return "alarm";
+    case GuardLevel::kShutdown:
+      return "shutdown";
+  }
+  return "?";
+}
+
+std::string level_text(GuardLevel l) {
+  const char* n = level_name(l);
+  return n[0] == '?' ? std::to_string(static_cast<int>(l)) : std::string("\"") + n + "\"";
+}
+
+void check_loop(Checker& ck, const LoopConfig& l) {
+  ck.range("loop.step_period_s", l.step_period_s, 50e-6, 1e-3, "s");
+  if (l.overrun_policy != OverrunPolicy::kSkip && l.overrun_policy != OverrunPolicy::kCount &&
+      l.overrun_policy != OverrunPolicy::kEscalate) {
+    ck.add("loop.overrun_policy", std::to_string(static_cast<int>(l.overrun_policy)),
+           "\"skip\", \"count\" or \"escalate\"");
+  }
+  ck.range("loop.overrun_window_steps", l.overrun_window_steps, 1, 1000000);
+  const int window = std::clamp(l.overrun_window_steps, 1, 1000000);
+  if (l.overrun_escalate_count < 1 || l.overrun_escalate_count > window) {
+    ck.add("loop.overrun_escalate_count", std::to_string(l.overrun_escalate_count),
+           "1 … loop.overrun_window_steps = " + std::to_string(window) + " (a whole number)");
+  }
+  if (l.overrun_level != GuardLevel::kWarn && l.overrun_level != GuardLevel::kAlarm &&
+      l.overrun_level != GuardLevel::kShutdown) {
+    ck.add("loop.overrun_level", level_text(l.overrun_level),
+           "\"warn\", \"alarm\" or \"shutdown\"");
+  }
+  ck.range("loop.histogram_bin_s", l.histogram_bin_s, 1e-8, 1e-4, "s");
+  ck.range("loop.histogram_bins", l.histogram_bins, 10, 1000000);
+}
+
+// One guarded quantity as validate() sees it: its key, direction, range and unit.
+struct GuardedQuantity {
+  const char* key;
+  const GuardQuantityConfig* q;
+  bool high;  // alarms when the value is above the threshold
+  double lo;
+  double hi;
+  const char* unit;
+};
+
+void check_guard_quantity(Checker& ck, const GuardedQuantity& g) {
+  const std::string k = std::string("guard.") + g.key;
+  const GuardQuantityConfig& q = *g.q;
+  if (q.invalid_level != GuardLevel::kAlarm && q.invalid_level != GuardLevel::kShutdown) {
+    ck.add(k + ".invalid_level", level_text(q.invalid_level),
+           "\"alarm\" or \"shutdown\" (an invalid value never fails toward OK)");
+  }
+  const std::array<std::pair<const char*, const GuardLimit*>, 3> levels{
+      {{"warn", &q.warn}, {"alarm", &q.alarm}, {"shutdown", &q.shutdown}}};
+  bool sound =
+      true;  // every enabled level's own values in range: the nesting check means something
+  for (const auto& [name, lim] : levels) {
+    if (!lim->enabled) continue;
+    const std::string lk = k + "." + name;
+    const auto before = ck.count();
+    ck.range(lk + ".threshold", lim->threshold, g.lo, g.hi, g.unit);
+    ck.range(lk + ".on_delay_s", lim->on_delay_s, 0.0, 60.0, "s");
+    if (ck.count() == before) {
+      // The clearing point must stay inside the quantity's range, or the level never clears.
+      const double room = g.high ? lim->threshold - g.lo : g.hi - lim->threshold;
+      ck.range(lk + ".deadband", lim->deadband, 0.0, room, g.unit);
+    } else {
+      ck.non_negative(lk + ".deadband", lim->deadband, g.unit);
+    }
+    sound = sound && ck.count() == before;
+  }
+  if (!sound) return;
+  // Nesting: each enabled level against the next looser enabled one.
+  const char* dir = g.high ? "alarms high" : "alarms low";
+  const GuardLimit* looser = nullptr;
+  const char* looser_name = nullptr;
+  for (const auto& [name, lim] : levels) {
+    if (!lim->enabled) continue;
+    if (looser != nullptr) {
+      const std::string lk = k + "." + name;
+      const std::string ok = k + "." + looser_name;
+      const double clear = g.high ? lim->threshold - lim->deadband : lim->threshold + lim->deadband;
+      const double looser_clear =
+          g.high ? looser->threshold - looser->deadband : looser->threshold + looser->deadband;
+      const bool thr_nested =
+          g.high ? lim->threshold > looser->threshold : lim->threshold < looser->threshold;
+      const bool clear_nested = g.high ? clear >= looser_clear : clear <= looser_clear;
+      if (!thr_nested) {
+        ck.add(lk + ".threshold", num(lim->threshold),
+               std::string(g.high ? "> " : "< ") + ok +
+                   ".threshold = " + with_unit(num(looser->threshold), g.unit) +
+                   " (stricter levels nested in looser ones; " + g.key + " " + dir + ")");
+      } else if (!clear_nested) {
+        ck.add(lk + ".deadband", num(lim->deadband),
+               std::string("a clearing point threshold ") + (g.high ? "− " : "+ ") +
+                   "deadband = " + with_unit(num(clear), g.unit) + (g.high ? " ≥ " : " ≤ ") + ok +
+                   "'s " + with_unit(num(looser_clear), g.unit) +
+                   " (a stricter level clears no later than a looser one; " + g.key + " " + dir +
+                   ")");
+      }
+    }
+    looser = lim;
+    looser_name = name;
+  }
+}
+
+// The strictest enabled threshold of a HIGH quantity against a [sapphire] limit. Only for a
+// limit that is itself in its range (`limit_ok`): a refused limit is reported on its own.
+void check_guard_limit(Checker& ck, const char* key, const GuardQuantityConfig& q, double limit,
+                       bool limit_ok, const std::string& limit_key, const char* unit) {
+  if (!limit_ok) return;
+  const std::array<std::pair<const char*, const GuardLimit*>, 3> levels{
+      {{"shutdown", &q.shutdown}, {"alarm", &q.alarm}, {"warn", &q.warn}}};
+  for (const auto& [name, lim] : levels) {
+    if (!lim->enabled) continue;
+    if (std::isfinite(lim->threshold) && std::isfinite(limit) && lim->threshold > limit) {
+      ck.add(std::string("guard.") + key + "." + name + ".threshold", num(lim->threshold),
+             "≤ " + limit_key + " = " + with_unit(num(limit), unit) +
+                 " (the guard acts at or before the design limit)");
+    }
+    return;  // the strictest enabled level only: the looser ones are nested inside it
+  }
+}
+
+void check_guard(Checker& ck, const GuardConfig& g, const SapphireConfig& s) {
+  const std::array<GuardedQuantity, 7> qs{{
+      {"film_ratio", &g.film_ratio, false, 0.0, 100.0, ""},
+      {"asperity_share", &g.asperity_share, true, 0.0, 1.0, ""},
+      {"wear_rate", &g.wear_rate, true, 0.0, 1e-6, "m/s"},
+      {"surface_temperature", &g.surface_temperature, true, 250.0, 2000.0, "K"},
+      {"through_wall_delta", &g.through_wall_delta, true, 0.0, 500.0, "K"},
+      {"stress_ratio", &g.stress_ratio, true, 0.0, 10.0, ""},
+      {"heating_rate", &g.heating_rate, true, 0.0, 1000.0, "K/s"},
+  }};
+  for (const auto& q : qs) check_guard_quantity(ck, q);
+  if (g.invalid_input_level != GuardLevel::kAlarm &&
+      g.invalid_input_level != GuardLevel::kShutdown) {
+    ck.add("guard.invalid_input_level", level_text(g.invalid_input_level),
+           "\"alarm\" or \"shutdown\" (an invalid input never fails toward OK)");
+  }
+  if (!s.enabled) return;
+  // Each limit within its range as check_sapphire states it.
+  const auto within = [](double v, double lo, double hi, bool lo_open) {
+    return std::isfinite(v) && (lo_open ? v > lo : v >= lo) && v <= hi;
+  };
+  check_guard_limit(ck, "surface_temperature", g.surface_temperature, s.surface_temperature_limit_K,
+                    within(s.surface_temperature_limit_K, 250.0, 2000.0, false),
+                    "sapphire.surface_temperature_limit_K", "K");
+  check_guard_limit(ck, "through_wall_delta", g.through_wall_delta, s.through_wall_delta_limit_K,
+                    within(s.through_wall_delta_limit_K, 0.0, 500.0, true),
+                    "sapphire.through_wall_delta_limit_K", "K");
+  check_guard_limit(ck, "heating_rate", g.heating_rate, s.heating_rate_limit_K_per_s,
+                    within(s.heating_rate_limit_K_per_s, 0.0, 1000.0, true),
+                    "sapphire.heating_rate_limit_K_per_s", "K/s");
+  check_guard_limit(ck, "stress_ratio", g.stress_ratio, 1.0, true, "the allowed stress ratio", "");
+}
+
+// One input channel: its mode, a plausible range inside [lo, hi] of its unit, rate and age.
+void check_channel(Checker& ck, const std::string& key, const InputChannelConfig& c, double lo,
+                   double hi, const char* unit, const char* rate_unit, double step_s) {
+  if (c.mode != InputMode::kRequired && c.mode != InputMode::kOptional &&
+      c.mode != InputMode::kOff) {
+    ck.add(key + ".mode", std::to_string(static_cast<int>(c.mode)),
+           "\"required\", \"optional\" or \"off\"");
+  }
+  ck.range(key + ".min", c.min, lo, hi, unit);
+  ck.range(key + ".max", c.max, lo, hi, unit);
+  if (std::isfinite(c.min) && std::isfinite(c.max) && !(c.max > c.min)) {
+    ck.add(key + ".max", num(c.max), "> " + key + ".min = " + with_unit(num(c.min), unit));
+  }
+  ck.non_negative(key + ".max_rate_per_s", c.max_rate_per_s, rate_unit);
+  const double lo_age = std::isfinite(step_s) && step_s > 0.0 ? step_s : 50e-6;
+  ck.range(key + ".stale_after_s", c.stale_after_s, lo_age, 60.0, "s (at least one loop step)");
+}
+
+void check_inputs(Checker& ck, const InputsConfig& in, const SapphireConfig& s, double step_s) {
+  const std::string k = "inputs.crank_angle.";
+  const double lo_age = std::isfinite(step_s) && step_s > 0.0 ? step_s : 50e-6;
+  ck.range(k + "stale_after_s", in.crank_angle.stale_after_s, lo_age, 1.0,
+           "s (at least one loop step)");
+  ck.range(k + "jump_tolerance_deg", in.crank_angle.jump_tolerance_deg, 0.0, 90.0, "deg",
+           Ends::kLoOpen);
+  ck.range(k + "slip_tolerance", in.crank_angle.slip_tolerance, 0.0, 1.0, "", Ends::kLoOpen);
+  ck.range(k + "slip_time_constant_s", in.crank_angle.slip_time_constant_s, 0.0, 10.0, "s",
+           Ends::kLoOpen);
+  ck.range(k + "reacquire_samples", in.crank_angle.reacquire_samples, 1, 1000);
+  check_channel(ck, "inputs.speed", in.speed, 0.0, 20000.0, "rpm", "rpm/s", step_s);
+  check_channel(ck, "inputs.cylinder_pressure", in.cylinder_pressure, 0.0, kMaxPressure_Pa,
+                "Pa (absolute)", "Pa/s", step_s);
+  check_channel(ck, "inputs.oil_temperature", in.oil_temperature, 200.0, 1000.0, "K", "K/s",
+                step_s);
+  check_channel(ck, "inputs.coolant_temperature", in.coolant_temperature, 200.0, 1000.0, "K", "K/s",
+                step_s);
+  check_channel(ck, "inputs.ir_zones", in.ir_zones, 200.0, 2300.0, "K", "K/s", step_s);
+  check_channel(ck, "inputs.supplied_film", in.supplied_film, 0.0, 1e-4, "m", "m/s", step_s);
+  const bool zones_in_range = s.ir_zones_around >= 1 && s.ir_zones_around <= 360 &&
+                              s.ir_zones_axial >= 1 && s.ir_zones_axial <= 500;
+  if (s.enabled && in.ir_zones.mode != InputMode::kOff && zones_in_range) {
+    const long long zones = static_cast<long long>(s.ir_zones_around) * s.ir_zones_axial;
+    if (zones > kMaxOnlineIrZones) {
+      ck.add("inputs.ir_zones.mode",
+             "sapphire.ir_zones_around × ir_zones_axial = " + std::to_string(zones) + " zones",
+             "at most " + std::to_string(kMaxOnlineIrZones) +
+                 " zones for the real-time IR input, or mode = \"off\"");
+    }
+  }
+}
+
 void check_name(Checker& ck, const std::string& name) {
   const bool control = std::any_of(name.begin(), name.end(), [](char ch) {
     const auto u = static_cast<unsigned char>(ch);
@@ -671,6 +889,9 @@ std::vector<ConfigIssue> validate(const EngineConfig& c) {
   check_operating(ck, c.operating);
   check_numerics(ck, c.numerics);
   check_sapphire(ck, c.sapphire, c.geometry, c.ring.axial_width_m);
+  check_loop(ck, c.loop);
+  check_guard(ck, c.guard, c.sapphire);
+  check_inputs(ck, c.inputs, c.sapphire, c.loop.step_period_s);
   if (c.ring.topology == RingTopology::kSplit && c.numerics.nodes_around % 2 == 0) {
     ck.add("numerics.nodes_around", std::to_string(c.numerics.nodes_around),
            "an odd number with ring.topology = split (the gap sits between two nodes at 180°)");

@@ -11,6 +11,24 @@ ringguard_test(NAME test_bus LABELS unit
 ringguard_test(NAME test_rt LABELS unit
   SOURCES test_host_capabilities.cpp
   LIBS ringguard::rt)
+# The real-time loop's building blocks (issue 7): guard (with the config's nested-level rules
+# and the no-allocation test of the step pieces together), input mailbox and checks, crank
+# tracker, SPSC queue, loop statistics and clocks.
+ringguard_test(NAME test_guard LABELS unit
+  SOURCES test_guard.cpp
+  LIBS ringguard::rt)
+ringguard_test(NAME test_inputs LABELS unit
+  SOURCES test_inputs.cpp
+  LIBS ringguard::rt)
+ringguard_test(NAME test_crank_tracker LABELS unit
+  SOURCES test_crank_tracker.cpp
+  LIBS ringguard::rt)
+ringguard_test(NAME test_spsc_queue LABELS unit
+  SOURCES test_spsc_queue.cpp
+  LIBS ringguard::rt)
+ringguard_test(NAME test_loop_stats LABELS unit
+  SOURCES test_loop_stats.cpp
+  LIBS ringguard::rt)
 ringguard_test(NAME test_greenwood_tripp LABELS unit
   SOURCES test_greenwood_tripp.cpp
   LIBS ringguard::models)

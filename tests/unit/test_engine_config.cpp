@@ -758,6 +758,177 @@ bore_m = 9.1e-2
   EXPECT_NE(config_hash(load_engine_config(write("h.toml", off))), sap);
 }
 
+// ---------------------------------------------------------------------------------------
+// The real-time sections: [loop], [guard], [inputs].
+
+TEST(ShippedConfigs, OpticalEngineRunSettings) {
+  const EngineConfig c = load_engine_config(source_path("tools/configs/optical_engine.toml"));
+  EXPECT_EQ(c.loop.step_period_s, 100e-6);
+  EXPECT_EQ(c.loop.overrun_policy, ringguard::models::OverrunPolicy::kEscalate);
+  // The sapphire quantities' SHUTDOWN sits at the [sapphire] limits.
+  EXPECT_CLOSE(c.guard.surface_temperature.shutdown.threshold,
+               c.sapphire.surface_temperature_limit_K, kTight);
+  EXPECT_EQ(c.guard.through_wall_delta.shutdown.threshold, c.sapphire.through_wall_delta_limit_K);
+  EXPECT_EQ(c.guard.heating_rate.shutdown.threshold, c.sapphire.heating_rate_limit_K_per_s);
+  // h/σ alarms on a sustained thin film: the on-delays exceed a ±20° dead-centre passage at
+  // 500 rpm (40°/(500·6 °/s) = 13.3 ms).
+  EXPECT_EQ(c.guard.film_ratio.warn.threshold, 1.0);
+  EXPECT_GT(c.guard.film_ratio.warn.on_delay_s, 40.0 / (500.0 * 6.0));
+  EXPECT_CLOSE(c.inputs.oil_temperature.min, -20.0 + 273.15, kTight);
+  EXPECT_EQ(c.inputs.cylinder_pressure.mode, ringguard::models::InputMode::kOptional);
+}
+
+TEST(ShippedConfigs, DieselRunSettings) {
+  const EngineConfig c = load_engine_config(source_path("tools/configs/diesel_5p9_hotspot.toml"));
+  EXPECT_EQ(c.inputs.speed.max, 4500.0);
+  EXPECT_EQ(c.inputs.ir_zones.mode, ringguard::models::InputMode::kOff);
+  EXPECT_EQ(c.guard.film_ratio.shutdown.on_delay_s, 0.045);
+}
+
+TEST_F(EngineConfigFiles, RunSettingsReadEveryKeyInSi) {
+  const std::string t = kBase + kSapphire + R"(
+[loop]
+step_period_s = 200e-6
+overrun_policy = "skip"
+overrun_escalate_count = 2
+overrun_window_steps = 50
+overrun_level = "shutdown"
+histogram_bin_s = 2e-6
+histogram_bins = 500
+
+[guard]
+invalid_input_level = "shutdown"
+
+[guard.surface_temperature]
+warn = { threshold_C = 120.0, on_delay_s = 2.0, deadband_K = 4.0 }
+alarm = { enabled = false }
+shutdown = { threshold_K = 420.0 }
+invalid_level = "shutdown"
+
+[inputs.crank_angle]
+stale_after_s = 0.005
+reacquire_samples = 5
+
+[inputs.oil_temperature]
+mode = "optional"
+min_C = 0.0
+max_K = 430.0
+max_rate_K_per_s = 2.0
+stale_after_s = 3.0
+)";
+  const EngineConfig c = load_engine_config(write("run.toml", t));
+  EXPECT_EQ(c.loop.step_period_s, 200e-6);
+  EXPECT_EQ(c.loop.overrun_policy, ringguard::models::OverrunPolicy::kSkip);
+  EXPECT_EQ(c.loop.overrun_escalate_count, 2);
+  EXPECT_EQ(c.loop.overrun_window_steps, 50);
+  EXPECT_EQ(c.loop.overrun_level, ringguard::models::GuardLevel::kShutdown);
+  EXPECT_EQ(c.loop.histogram_bins, 500);
+  EXPECT_EQ(c.guard.invalid_input_level, ringguard::models::GuardLevel::kShutdown);
+  const auto& st = c.guard.surface_temperature;
+  EXPECT_CLOSE(st.warn.threshold, 393.15, kTight);  // 120 °C
+  EXPECT_EQ(st.warn.on_delay_s, 2.0);
+  EXPECT_EQ(st.warn.deadband, 4.0);
+  EXPECT_FALSE(st.alarm.enabled);
+  EXPECT_EQ(st.shutdown.threshold, 420.0);  // SI spelling, not converted
+  EXPECT_EQ(st.invalid_level, ringguard::models::GuardLevel::kShutdown);
+  EXPECT_EQ(c.inputs.crank_angle.stale_after_s, 0.005);
+  EXPECT_EQ(c.inputs.crank_angle.reacquire_samples, 5);
+  const auto& oil = c.inputs.oil_temperature;
+  EXPECT_EQ(oil.mode, ringguard::models::InputMode::kOptional);
+  EXPECT_CLOSE(oil.min, 273.15, kTight);
+  EXPECT_EQ(oil.max, 430.0);
+  EXPECT_EQ(oil.max_rate_per_s, 2.0);
+  EXPECT_EQ(oil.stale_after_s, 3.0);
+}
+
+TEST_F(EngineConfigFiles, NestedThresholdViolationNamesFileLineKey) {
+  const std::string t = kBase + "\n[guard.film_ratio]\nalarm = { threshold = 1.1 }\n";
+  EXPECT_EQ(problem("nested.toml", t),
+            at("nested.toml", line_with(t, "alarm = {")) +
+                "guard.film_ratio.alarm.threshold = 1.1 is out of range (accepted: < "
+                "guard.film_ratio.warn.threshold = 1 (stricter levels nested in looser ones; "
+                "film_ratio alarms low))");
+  const std::string d = kBase +
+                        "\n[guard.asperity_share]\n"
+                        "alarm = { threshold = 0.5, deadband = 0.3 }\n";
+  EXPECT_EQ(problem("deadband.toml", d),
+            at("deadband.toml", line_with(d, "alarm = {")) +
+                "guard.asperity_share.alarm.deadband = 0.3 is out of range (accepted: a clearing "
+                "point threshold − deadband = 0.2 ≥ guard.asperity_share.warn's 0.25 (a stricter "
+                "level clears no later than a looser one; asperity_share alarms high))");
+}
+
+TEST_F(EngineConfigFiles, GuardLimitAboveTheSapphireLimitShowsBothUnits) {
+  const std::string t =
+      kBase + kSapphire + "\n[guard.surface_temperature]\nshutdown = { threshold_C = 160.0 }\n";
+  EXPECT_EQ(problem("limit.toml", t),
+            at("limit.toml", line_with(t, "shutdown = {")) +
+                "guard.surface_temperature.shutdown.threshold_C = 160 (= 433.15 K) is out of "
+                "range (accepted: ≤ sapphire.surface_temperature_limit_K = 423.15 K (the guard "
+                "acts at or before the design limit))");
+}
+
+TEST_F(EngineConfigFiles, RunSettingRangesAndUnknownKeys) {
+  const auto msg = [&](const std::string& name, const std::string& section,
+                       const std::string& line) {
+    const std::string t = kBase + "\n" + section + "\n" + line + "\n";
+    return std::make_pair(problem(name, t), at(name, line_with(t, line)));
+  };
+  auto [p1, at1] = msg("a.toml", "[loop]", "step_period_s = 2e-3");
+  EXPECT_EQ(p1, at1 + "loop.step_period_s = 0.002 is out of range (accepted: 5e-5 … 0.001 s)");
+  auto [p2, at2] = msg("b.toml", "[loop]", "overrun_escalate_count = 20000");
+  EXPECT_EQ(p2, at2 +
+                    "loop.overrun_escalate_count = 20000 is out of range (accepted: 1 … "
+                    "loop.overrun_window_steps = 10000 (a whole number))");
+  auto [p3, at3] = msg("c.toml", "[guard]", "invalid_input_level = \"warn\"");
+  EXPECT_EQ(p3, at3 +
+                    "guard.invalid_input_level = \"warn\" is out of range (accepted: \"alarm\" or "
+                    "\"shutdown\" (an invalid input never fails toward OK))");
+  auto [p4, at4] = msg("d.toml", "[inputs.speed]", "stale_after_s = 1e-5");
+  EXPECT_EQ(p4, at4 +
+                    "inputs.speed.stale_after_s = 1e-05 is out of range (accepted: 0.0001 … 60 s "
+                    "(at least one loop step))");
+  auto [p5, at5] = msg("e.toml", "[guard.film_ratio.warn]", "thresold = 1.0");
+  EXPECT_EQ(p5.rfind(at5 + "unknown key guard.film_ratio.warn.thresold = 1 (did you mean "
+                           "guard.film_ratio.warn.threshold?",
+                     0),
+            0U)
+      << p5;
+  auto [p6, at6] = msg("f.toml", "[inputs.oil_temperature]", "mode = \"sometimes\"");
+  EXPECT_EQ(p6, at6 +
+                    "inputs.oil_temperature.mode = \"sometimes\" is out of range (accepted: "
+                    "\"required\", \"optional\", \"off\")");
+}
+
+// The run settings are not part of the artefact's identity.
+TEST_F(EngineConfigFiles, HashIgnoresRunSettings) {
+  const std::string base = config_hash(load_engine_config(write("a.toml", kBase)));
+  const std::string run = kBase +
+                          "\n[loop]\nstep_period_s = 500e-6\n"
+                          "[guard.film_ratio]\nwarn = { threshold = 1.5 }\n"
+                          "[inputs.speed]\nmax_rpm = 5000.0\n";
+  EXPECT_EQ(config_hash(load_engine_config(write("b.toml", run))), base);
+}
+
+TEST(Validate, RunSettingsInCode) {
+  EngineConfig c;
+  c.ring.tangential_tension_N = 10.0;
+  c.bore.temperature_axial_K = {{0.0}, {350.0}};
+  c.loop.overrun_policy = static_cast<ringguard::models::OverrunPolicy>(7);
+  c.guard.film_ratio.warn.on_delay_s = -1.0;
+  c.inputs.speed.min = 5000.0;                 // above max 3000
+  c.inputs.crank_angle.stale_after_s = 50e-6;  // below the 100 µs step
+  c.inputs.supplied_film.max_rate_per_s = kNaN;
+  c.sapphire.enabled = true;
+  c.sapphire.ir_zones_around = 30;  // 30 × 10 = 300 > 256 zones
+  std::vector<std::string> keys;
+  for (const auto& is : ringguard::models::validate(c)) keys.push_back(is.key);
+  EXPECT_EQ(keys, (std::vector<std::string>{
+                      "loop.overrun_policy", "guard.film_ratio.warn.on_delay_s",
+                      "inputs.crank_angle.stale_after_s", "inputs.speed.max",
+                      "inputs.supplied_film.max_rate_per_s", "inputs.ir_zones.mode"}));
+}
+
 TEST(ConfigHash, CanonicalTextAndFnvVectors) {
   EngineConfig c;
   const std::string text = ringguard::config::canonical_text(c);

@@ -92,6 +92,25 @@ constexpr std::array<std::pair<const char*, GasCorrelation>, 2> kGasCorrelations
     {"woschni", GasCorrelation::kWoschni},
 }};
 
+constexpr std::array<std::pair<const char*, models::GuardLevel>, 4> kGuardLevels{{
+    {"ok", models::GuardLevel::kOk},
+    {"warn", models::GuardLevel::kWarn},
+    {"alarm", models::GuardLevel::kAlarm},
+    {"shutdown", models::GuardLevel::kShutdown},
+}};
+
+constexpr std::array<std::pair<const char*, models::OverrunPolicy>, 3> kOverrunPolicies{{
+    {"skip", models::OverrunPolicy::kSkip},
+    {"count", models::OverrunPolicy::kCount},
+    {"escalate", models::OverrunPolicy::kEscalate},
+}};
+
+constexpr std::array<std::pair<const char*, models::InputMode>, 3> kInputModes{{
+    {"required", models::InputMode::kRequired},
+    {"optional", models::InputMode::kOptional},
+    {"off", models::InputMode::kOff},
+}};
+
 template <class E, std::size_t N>
 std::string name_of(E e, const std::array<std::pair<const char*, E>, N>& names) {
   for (const auto& [n, v] : names) {
@@ -157,7 +176,7 @@ struct Rename {
   const char* si_toml;  // nullptr: no SI spelling
 };
 
-constexpr std::array<Rename, 44> kRenames{{
+constexpr std::array<Rename, 85> kRenames{{
     {"oil", "temperature_K", "temperature_C", Conv::kCelsius, "temperature_K"},
     {"oil.lubricant", "valid_min_K", "valid_min_C", Conv::kCelsius, "valid_min_K"},
     {"oil.lubricant", "valid_max_K", "valid_max_C", Conv::kCelsius, "valid_max_K"},
@@ -206,6 +225,48 @@ constexpr std::array<Rename, 44> kRenames{{
     {"sapphire", "tensile_strength_Pa", "tensile_strength", Conv::kNone, nullptr},
     {"sapphire.tensile_strength_Pa", "x", "T_C", Conv::kCelsius, "T_K"},
     {"sapphire.tensile_strength_Pa", "y", "strength_Pa", Conv::kNone, nullptr},
+    {"guard.surface_temperature.warn", "threshold", "threshold_C", Conv::kCelsius, "threshold_K"},
+    {"guard.surface_temperature.warn", "deadband", "deadband_K", Conv::kNone, nullptr},
+    {"guard.surface_temperature.alarm", "threshold", "threshold_C", Conv::kCelsius, "threshold_K"},
+    {"guard.surface_temperature.alarm", "deadband", "deadband_K", Conv::kNone, nullptr},
+    {"guard.surface_temperature.shutdown", "threshold", "threshold_C", Conv::kCelsius,
+     "threshold_K"},
+    {"guard.surface_temperature.shutdown", "deadband", "deadband_K", Conv::kNone, nullptr},
+    {"guard.through_wall_delta.warn", "threshold", "threshold_K", Conv::kNone, nullptr},
+    {"guard.through_wall_delta.warn", "deadband", "deadband_K", Conv::kNone, nullptr},
+    {"guard.through_wall_delta.alarm", "threshold", "threshold_K", Conv::kNone, nullptr},
+    {"guard.through_wall_delta.alarm", "deadband", "deadband_K", Conv::kNone, nullptr},
+    {"guard.through_wall_delta.shutdown", "threshold", "threshold_K", Conv::kNone, nullptr},
+    {"guard.through_wall_delta.shutdown", "deadband", "deadband_K", Conv::kNone, nullptr},
+    {"guard.wear_rate.warn", "threshold", "threshold_m_per_s", Conv::kNone, nullptr},
+    {"guard.wear_rate.warn", "deadband", "deadband_m_per_s", Conv::kNone, nullptr},
+    {"guard.wear_rate.alarm", "threshold", "threshold_m_per_s", Conv::kNone, nullptr},
+    {"guard.wear_rate.alarm", "deadband", "deadband_m_per_s", Conv::kNone, nullptr},
+    {"guard.wear_rate.shutdown", "threshold", "threshold_m_per_s", Conv::kNone, nullptr},
+    {"guard.wear_rate.shutdown", "deadband", "deadband_m_per_s", Conv::kNone, nullptr},
+    {"guard.heating_rate.warn", "threshold", "threshold_K_per_s", Conv::kNone, nullptr},
+    {"guard.heating_rate.warn", "deadband", "deadband_K_per_s", Conv::kNone, nullptr},
+    {"guard.heating_rate.alarm", "threshold", "threshold_K_per_s", Conv::kNone, nullptr},
+    {"guard.heating_rate.alarm", "deadband", "deadband_K_per_s", Conv::kNone, nullptr},
+    {"guard.heating_rate.shutdown", "threshold", "threshold_K_per_s", Conv::kNone, nullptr},
+    {"guard.heating_rate.shutdown", "deadband", "deadband_K_per_s", Conv::kNone, nullptr},
+    {"inputs.speed", "min", "min_rpm", Conv::kNone, nullptr},
+    {"inputs.speed", "max", "max_rpm", Conv::kNone, nullptr},
+    {"inputs.speed", "max_rate_per_s", "max_rate_rpm_per_s", Conv::kNone, nullptr},
+    {"inputs.cylinder_pressure", "min", "min_Pa", Conv::kNone, nullptr},
+    {"inputs.cylinder_pressure", "max", "max_Pa", Conv::kNone, nullptr},
+    {"inputs.oil_temperature", "min", "min_C", Conv::kCelsius, "min_K"},
+    {"inputs.oil_temperature", "max", "max_C", Conv::kCelsius, "max_K"},
+    {"inputs.oil_temperature", "max_rate_per_s", "max_rate_K_per_s", Conv::kNone, nullptr},
+    {"inputs.coolant_temperature", "min", "min_C", Conv::kCelsius, "min_K"},
+    {"inputs.coolant_temperature", "max", "max_C", Conv::kCelsius, "max_K"},
+    {"inputs.coolant_temperature", "max_rate_per_s", "max_rate_K_per_s", Conv::kNone, nullptr},
+    {"inputs.ir_zones", "min", "min_C", Conv::kCelsius, "min_K"},
+    {"inputs.ir_zones", "max", "max_C", Conv::kCelsius, "max_K"},
+    {"inputs.ir_zones", "max_rate_per_s", "max_rate_K_per_s", Conv::kNone, nullptr},
+    {"inputs.supplied_film", "min", "min_m", Conv::kNone, nullptr},
+    {"inputs.supplied_film", "max", "max_m", Conv::kNone, nullptr},
+    {"inputs.supplied_film", "max_rate_per_s", "max_rate_m_per_s", Conv::kNone, nullptr},
 }};
 
 const Rename* find_rename(const std::string& context, std::string_view field) {
@@ -1171,6 +1232,82 @@ void read_sapphire(Section& s, models::SapphireConfig& sp) {
   s.finish();
 }
 
+// The real-time sections (README.md "[loop]", "[guard]", "[inputs]").
+void read_loop(Section& s, models::LoopConfig& l) {
+  s.number("step_period_s", l.step_period_s);
+  s.choice("overrun_policy", l.overrun_policy, kOverrunPolicies);
+  s.integer("overrun_escalate_count", l.overrun_escalate_count);
+  s.integer("overrun_window_steps", l.overrun_window_steps);
+  s.choice("overrun_level", l.overrun_level, kGuardLevels);
+  s.number("histogram_bin_s", l.histogram_bin_s);
+  s.integer("histogram_bins", l.histogram_bins);
+  s.finish();
+}
+
+void read_guard_limit(Section& s, models::GuardLimit& l) {
+  s.flag("enabled", l.enabled);
+  s.number("threshold", l.threshold);
+  s.number("on_delay_s", l.on_delay_s);
+  s.number("deadband", l.deadband);
+  s.finish();
+}
+
+void read_guard_quantity(Section& s, models::GuardQuantityConfig& q) {
+  if (auto l = s.section("warn")) read_guard_limit(*l, q.warn);
+  if (auto l = s.section("alarm")) read_guard_limit(*l, q.alarm);
+  if (auto l = s.section("shutdown")) read_guard_limit(*l, q.shutdown);
+  s.choice("invalid_level", q.invalid_level, kGuardLevels);
+  s.finish();
+}
+
+void read_guard(Section& s, models::GuardConfig& g) {
+  s.choice("invalid_input_level", g.invalid_input_level, kGuardLevels);
+  const std::array<std::pair<const char*, models::GuardQuantityConfig*>, 7> qs{{
+      {"film_ratio", &g.film_ratio},
+      {"asperity_share", &g.asperity_share},
+      {"wear_rate", &g.wear_rate},
+      {"surface_temperature", &g.surface_temperature},
+      {"through_wall_delta", &g.through_wall_delta},
+      {"stress_ratio", &g.stress_ratio},
+      {"heating_rate", &g.heating_rate},
+  }};
+  for (const auto& [name, q] : qs) {
+    if (auto t = s.section(name)) read_guard_quantity(*t, *q);
+  }
+  s.finish();
+}
+
+void read_input_channel(Section& s, models::InputChannelConfig& c, bool rate) {
+  s.choice("mode", c.mode, kInputModes);
+  s.number("min", c.min);
+  s.number("max", c.max);
+  if (rate) s.number("max_rate_per_s", c.max_rate_per_s);
+  s.number("stale_after_s", c.stale_after_s);
+  s.finish();
+}
+
+void read_inputs(Section& s, models::InputsConfig& in) {
+  if (auto t = s.section("crank_angle")) {
+    auto& c = in.crank_angle;
+    t->number("stale_after_s", c.stale_after_s);
+    t->number("jump_tolerance_deg", c.jump_tolerance_deg);
+    t->number("slip_tolerance", c.slip_tolerance);
+    t->number("slip_time_constant_s", c.slip_time_constant_s);
+    t->integer("reacquire_samples", c.reacquire_samples);
+    t->finish();
+  }
+  if (auto t = s.section("speed")) read_input_channel(*t, in.speed, true);
+  // A pressure trace changes by MPa within a few crank degrees: no rate check.
+  if (auto t = s.section("cylinder_pressure")) read_input_channel(*t, in.cylinder_pressure, false);
+  if (auto t = s.section("oil_temperature")) read_input_channel(*t, in.oil_temperature, true);
+  if (auto t = s.section("coolant_temperature")) {
+    read_input_channel(*t, in.coolant_temperature, true);
+  }
+  if (auto t = s.section("ir_zones")) read_input_channel(*t, in.ir_zones, true);
+  if (auto t = s.section("supplied_film")) read_input_channel(*t, in.supplied_film, true);
+  s.finish();
+}
+
 EngineConfig Loader::run() {
   std::error_code ec;
   if (!fs::is_regular_file(path_, ec)) {
@@ -1218,6 +1355,9 @@ EngineConfig Loader::run() {
   }
   if (auto s = top.section("numerics")) read_numerics(*s, c.numerics);
   if (auto s = top.section("sapphire")) read_sapphire(*s, c.sapphire);
+  if (auto s = top.section("loop")) read_loop(*s, c.loop);
+  if (auto s = top.section("guard")) read_guard(*s, c.guard);
+  if (auto s = top.section("inputs")) read_inputs(*s, c.inputs);
   top.finish();
 
   // Every problem, reading problems first. A wrong type or a missing required value is

@@ -47,9 +47,11 @@ class ConfigError : public std::runtime_error {
 /// and cross-field violations (validate()).
 [[nodiscard]] EngineConfig load_engine_config(const std::string& path);
 
-/// Every field of `c`, one "key = value" a line in a fixed order, numbers as %.17g (−0
-/// written as 0), enums by their TOML names; starts with a versioned first line. Two configs
-/// have the same text exactly when every field is equal.
+/// Every field of `c` that the offline solvers read, one "key = value" a line in a fixed
+/// order, numbers as %.17g (−0 written as 0), enums by their TOML names; starts with a
+/// versioned first line. Two configs have the same text exactly when every such field is
+/// equal. The daemon's run settings — [loop], [guard] and [inputs] — are left out: they do
+/// not change the artefact, so changing a guard limit must not make the daemon refuse it.
 [[nodiscard]] std::string canonical_text(const models::EngineConfig& c);
 
 /// FNV-1a 64 of canonical_text(c), 16 lowercase hex digits.

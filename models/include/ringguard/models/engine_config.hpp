@@ -246,6 +246,135 @@ struct SapphireConfig {
   }
 };
 
+// ---------------------------------------------------------------------------------------
+// The real-time side ([loop], [guard], [inputs]; rt/README.md). These are the daemon's run
+// settings: they are not part of canonical_text()/config_hash() (tools/config), so changing a
+// guard limit does not invalidate an artefact made from the same engine.
+
+/// Guard levels, ordered: a higher value is a more severe level.
+enum class GuardLevel : std::uint8_t { kOk = 0, kWarn = 1, kAlarm = 2, kShutdown = 3 };
+
+/// What the loop does when a step overruns (ends after the next deadline): kSkip counts it
+/// and skips the deadlines already passed (the next step runs at the first grid deadline
+/// after the overrun); kCount counts it and keeps the deadline grid (the missed steps run
+/// back to back); kEscalate is kSkip and, after overrun_escalate_count overruns within the
+/// last overrun_window_steps steps, raises the guard's loop health to overrun_level.
+enum class OverrunPolicy : std::uint8_t { kSkip, kCount, kEscalate };
+
+struct LoopConfig {
+  double step_period_s{100e-6};  ///< fixed step, 50e-6 … 1e-3 s
+  OverrunPolicy overrun_policy{OverrunPolicy::kEscalate};
+  int overrun_escalate_count{10};                ///< N, 1 … overrun_window_steps
+  int overrun_window_steps{10000};               ///< M (steps; 1 s at 100 µs), 1 … 1000000
+  GuardLevel overrun_level{GuardLevel::kAlarm};  ///< loop health level, warn … shutdown
+  double histogram_bin_s{1e-6};  ///< latency / compute histogram bin width, 1e-8 … 1e-4 s
+  int histogram_bins{2000};      ///< bins (the last one collects overflow), 10 … 1000000
+};
+
+/// One guard level of one quantity. The level's condition holds while the value is beyond
+/// the threshold (above it for a quantity that alarms HIGH, below for one that alarms LOW);
+/// the level becomes active once the condition has held for on_delay_s without a break, and
+/// clears when the value is back past threshold ∓ deadband (the clearing point).
+struct GuardLimit {
+  bool enabled{true};      ///< false: this level is not monitored for this quantity
+  double threshold{0.0};   ///< in the quantity's unit (GuardConfig); its range there
+  double on_delay_s{0.0};  ///< 0 … 60 s
+  double deadband{0.0};    ///< ≥ 0, in the quantity's unit; the clearing point stays in its range
+};
+
+struct GuardQuantityConfig {
+  GuardLimit warn;
+  GuardLimit alarm;
+  GuardLimit shutdown;
+  /// Level taken at once (no on-delay) when the value is NaN, infinite or outside the
+  /// quantity's range: alarm or shutdown, never lower.
+  GuardLevel invalid_level{GuardLevel::kAlarm};
+};
+
+/// Per quantity its unit, direction and the range of its thresholds. Stricter levels must be
+/// nested in looser ones: for a HIGH quantity warn < alarm < shutdown thresholds and the
+/// clearing points (threshold − deadband) non-decreasing in the same order; for a LOW one the
+/// mirror image. Disabled levels are skipped in that check. The sapphire quantities are
+/// monitored only when [sapphire] is enabled, and then their strictest enabled threshold may
+/// not exceed the [sapphire] limit (surface, through-wall ΔT, heating rate; stress ratio ≤ 1).
+struct GuardConfig {
+  /// Minimum film ratio h_min/σ over the ring's nodes, LOW, 0 … 100 (dimensionless).
+  GuardQuantityConfig film_ratio{{true, 1.0, 0.020, 0.2},
+                                 {true, 0.7, 0.040, 0.2},
+                                 {true, 0.5, 0.080, 0.2},
+                                 GuardLevel::kAlarm};
+  /// Share of the ring load carried by asperity contact, HIGH, 0 … 1 (dimensionless).
+  GuardQuantityConfig asperity_share{{true, 0.3, 0.020, 0.05},
+                                     {true, 0.5, 0.040, 0.05},
+                                     {true, 0.7, 0.080, 0.05},
+                                     GuardLevel::kAlarm};
+  /// Highest Archard wear depth rate on the bore, HIGH, 0 … 1e-6 m/s.
+  GuardQuantityConfig wear_rate{{true, 2e-12, 0.100, 0.5e-12},
+                                {true, 1e-11, 0.100, 2e-12},
+                                {true, 5e-11, 0.200, 1e-11},
+                                GuardLevel::kAlarm};
+  /// Highest sapphire surface temperature, HIGH, 250 … 2000 K.
+  GuardQuantityConfig surface_temperature{{true, 403.15, 1.0, 3.0},
+                                          {true, 413.15, 0.5, 3.0},
+                                          {true, 423.15, 0.2, 3.0},
+                                          GuardLevel::kAlarm};
+  /// Largest through-wall |T_inner − T_outer|, HIGH, 0 … 500 K.
+  GuardQuantityConfig through_wall_delta{
+      {true, 50.0, 1.0, 3.0}, {true, 60.0, 0.5, 3.0}, {true, 70.0, 0.2, 3.0}, GuardLevel::kAlarm};
+  /// Thermal stress over the allowed stress (strength(T)/safety factor), HIGH, 0 … 10.
+  GuardQuantityConfig stress_ratio{
+      {true, 0.7, 0.5, 0.05}, {true, 0.85, 0.2, 0.05}, {true, 1.0, 0.1, 0.05}, GuardLevel::kAlarm};
+  /// Highest |dT/dt| of a sapphire surface node, HIGH, 0 … 1000 K/s.
+  GuardQuantityConfig heating_rate{
+      {true, 3.0, 1.0, 0.5}, {true, 4.0, 0.5, 0.5}, {true, 5.0, 0.2, 0.5}, GuardLevel::kAlarm};
+  /// Level of an input channel that is invalid (rt/inputs.hpp), taken within one step:
+  /// alarm or shutdown.
+  GuardLevel invalid_input_level{GuardLevel::kAlarm};
+};
+
+/// kRequired: no sample, or a stale one, makes the channel invalid. kOptional: no sample or
+/// a stale one means "absent" (the loop uses its model, e.g. the motored pressure); a sample
+/// that fails a check still makes it invalid. kOff: not read.
+enum class InputMode : std::uint8_t { kRequired, kOptional, kOff };
+
+/// Checks of one input channel, in the channel's unit (InputsConfig says which).
+struct InputChannelConfig {
+  InputMode mode{InputMode::kRequired};
+  double min{0.0};             ///< lowest plausible value; finite, < max
+  double max{1.0};             ///< highest plausible value; finite
+  double max_rate_per_s{0.0};  ///< highest plausible |dv/dt| between samples; 0: not checked; ≥ 0
+  double stale_after_s{1.0};   ///< a sample older than this is stale; step period … 60 s
+};
+
+/// The crank-angle encoder channel and its tracker (rt/crank_tracker.hpp). Always required.
+struct CrankInputConfig {
+  double stale_after_s{0.002};     ///< encoder lost after this without a sample, step … 1 s
+  double jump_tolerance_deg{2.0};  ///< a sample this far from the prediction is a jump, > 0 … 90
+  double slip_tolerance{0.05};     ///< |ω_encoder − ω_speed|/ω_speed for a slip, > 0 … 1
+  double slip_time_constant_s{0.02};  ///< filter of the encoder speed for the slip test, > 0 … 10 s
+  int reacquire_samples{3};           ///< consistent samples before valid again, 1 … 1000
+};
+
+/// Most IR zones the real-time input carries (rt/inputs.hpp IrFrame); with [sapphire] enabled
+/// and the ir_zones channel not off, ir_zones_around × ir_zones_axial must not exceed it.
+inline constexpr int kMaxOnlineIrZones = 256;
+
+struct InputsConfig {
+  CrankInputConfig crank_angle;
+  /// rpm; rpm/s.
+  InputChannelConfig speed{InputMode::kRequired, 0.0, 3000.0, 20000.0, 0.020};
+  /// Pa absolute; rate not used. Optional: modelled from the intake pressure when absent.
+  InputChannelConfig cylinder_pressure{InputMode::kOptional, 1e3, 2e7, 0.0, 0.010};
+  /// K; K/s.
+  InputChannelConfig oil_temperature{InputMode::kRequired, 253.15, 453.15, 5.0, 1.0};
+  /// K; K/s.
+  InputChannelConfig coolant_temperature{InputMode::kOptional, 253.15, 393.15, 5.0, 1.0};
+  /// K per zone; K/s per zone.
+  InputChannelConfig ir_zones{InputMode::kOptional, 253.15, 773.15, 50.0, 0.5};
+  /// m; m/s.
+  InputChannelConfig supplied_film{InputMode::kOptional, 0.0, 1e-4, 0.0, 0.5};
+};
+
 struct EngineConfig {
   std::string name{"engine"};  ///< non-empty, no control characters
   EngineGeometry geometry;
@@ -255,6 +384,9 @@ struct EngineConfig {
   OperatingPoint operating;
   Numerics numerics;
   SapphireConfig sapphire;  ///< disabled unless the engine has a sapphire cylinder
+  LoopConfig loop;          ///< the real-time loop's step and overrun policy
+  GuardConfig guard;        ///< guard levels per monitored quantity
+  InputsConfig inputs;      ///< input channel checks
 };
 
 /// One problem with a configuration: the key path (e.g. "ring.axial_width_m"), the value
@@ -276,7 +408,9 @@ struct ConfigIssue {
 /// "reynolds"; kTable with a cylinder-pressure table covering 0 … 720°; kMap with a supply
 /// map; the sapphire ranges always, and when it is enabled: top_end_z_m ≤ top_ring_tdc_z_m and
 /// top_end_z_m + length_m ≥ top_ring_tdc_z_m + actual stroke (kinematics.hpp) + ring width
-/// (the ring's swept band lies on the cylinder).
+/// (the ring's swept band lies on the cylinder); the [loop], [guard] and [inputs] ranges and
+/// rules stated at their structs (nested guard levels, sapphire limits, staleness ≥ one step,
+/// IR zone count).
 /// Empty when valid; otherwise one issue per problem, in field order, keyed in struct terms
 /// ("ring.wear.hardness_Pa", "bore.hot_spots[2].angle_rad", "bore.temperature_axial_K.y[3]")
 /// with the value in SI as the struct holds it. Setup-time (allocates).
