@@ -25,6 +25,7 @@ add_library(ringguard_models STATIC
   src/bore_film.cpp
   src/engine_config.cpp
   src/sapphire_risk.cpp
+  src/cylinder_estimator.cpp
   src/ring_tables.cpp
   src/ring_estimator.cpp
   src/artefact_schema.cpp

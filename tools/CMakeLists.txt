@@ -20,11 +20,14 @@ add_executable(ringguard
   ringguard/cmd_cycle.cpp
   ringguard/cmd_thermal.cpp
   ringguard/cmd_plot.cpp
+  ringguard/cmd_tables.cpp
+  ringguard/cmd_inspect.cpp
+  ringguard/cmd_validate.cpp
   ringguard/options.cpp
 )
 target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_SOURCE_DIR}/ringguard)
-target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::config ringguard::models CLI11::CLI11
+target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::rt ringguard::config ringguard::models CLI11::CLI11
                                         tomlplusplus::tomlplusplus)
 target_compile_definitions(ringguard PRIVATE
   RINGGUARD_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringguard_plot.py")

@@ -68,6 +68,12 @@ std::uint64_t dataset_checksum(std::string_view path, const DatasetValues& v) no
     case ElementType::kUInt8:
       c.update(v.u8.data(), v.u8.size());
       break;
+    case ElementType::kFloat32:
+      for (const float x : v.f32) {
+        const auto u = std::bit_cast<std::uint32_t>(x);
+        for (int k = 0; k < 4; ++k) c.update_byte(static_cast<std::uint8_t>(u >> (8 * k)));
+      }
+      break;
   }
   return c.value();
 }

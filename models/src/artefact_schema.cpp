@@ -17,12 +17,20 @@ constexpr Extent dim(std::string_view name, std::int64_t scale = 1, std::int64_t
   return Extent{name, scale, offset};
 }
 constexpr Extent fixed(std::int64_t n) { return Extent{std::string_view{}, 1, n}; }
-constexpr std::array<Extent, kMaxRank> shape(Extent a) { return {a, Extent{}, Extent{}, Extent{}}; }
+constexpr std::array<Extent, kMaxRank> shape(Extent a) {
+  return {a, Extent{}, Extent{}, Extent{}, Extent{}};
+}
 constexpr std::array<Extent, kMaxRank> shape(Extent a, Extent b) {
-  return {a, b, Extent{}, Extent{}};
+  return {a, b, Extent{}, Extent{}, Extent{}};
+}
+constexpr std::array<Extent, kMaxRank> shape(Extent a, Extent b, Extent c) {
+  return {a, b, c, Extent{}, Extent{}};
+}
+constexpr std::array<Extent, kMaxRank> shape(Extent a, Extent b, Extent c, Extent d, Extent e) {
+  return {a, b, c, d, e};
 }
 constexpr std::array<std::string_view, kMaxRank> axis(std::string_view a) {
-  return {a, {}, {}, {}};
+  return {a, {}, {}, {}, {}};
 }
 
 constexpr RootAttributeSpec kAttributes[] = {
@@ -76,6 +84,37 @@ constexpr DimensionSpec kDimensions[] = {
      "points of the T(V) table"},
     {"strength_points", DimensionSource::kLength, "/sapphire/limits/strength_temps_K", 0, 0, 2,
      "points of the tensile-strength table"},
+    // ---- since 1.1
+    {"up_film_nodes", DimensionSource::kLength, "/ring/upstroke/film_axis", 0, 0, 2,
+     "film axis X nodes of the upstroke face (top edge leads)"},
+    {"up_supply_nodes", DimensionSource::kLength, "/ring/upstroke/supply_axis", 0, 0, 1,
+     "supply axis eta nodes of the upstroke face (top edge leads)"},
+    {"up_gas_nodes", DimensionSource::kLength, "/ring/upstroke/gas_axis", 0, 0, 2,
+     "gas-share axis G nodes of the upstroke face (top edge leads)"},
+    {"up_squeeze_nodes", DimensionSource::kLength, "/ring/upstroke/squeeze_axis", 0, 0, 2,
+     "squeeze-share axis S nodes of the upstroke face (top edge leads)"},
+    {"down_film_nodes", DimensionSource::kLength, "/ring/downstroke/film_axis", 0, 0, 2,
+     "film axis X nodes of the downstroke face (bottom edge leads)"},
+    {"down_supply_nodes", DimensionSource::kLength, "/ring/downstroke/supply_axis", 0, 0, 1,
+     "supply axis eta nodes of the downstroke face (bottom edge leads)"},
+    {"down_gas_nodes", DimensionSource::kLength, "/ring/downstroke/gas_axis", 0, 0, 2,
+     "gas-share axis G nodes of the downstroke face (bottom edge leads)"},
+    {"down_squeeze_nodes", DimensionSource::kLength, "/ring/downstroke/squeeze_axis", 0, 0, 2,
+     "squeeze-share axis S nodes of the downstroke face (bottom edge leads)"},
+    {"face_quantities",
+     DimensionSource::kFixed,
+     {},
+     0,
+     4,
+     4,
+     "quantities per face-table node: f_load, f_fric, f_x1, f_q (models::FaceQuantity)"},
+    {"axis_count", DimensionSource::kFixed, {}, 0, 4, 4, "axes of a face table"},
+    {"asperity_points", DimensionSource::kLength, "/ring/asperity_ln_N_per_m", 0, 0, 2,
+     "points of the asperity-load table"},
+    {"ring_viscosity_points", DimensionSource::kLength, "/ring/viscosity_ln_Pa_s", 0, 0, 2,
+     "points of the ring tables' viscosity table"},
+    {"ring_evaporation_points", DimensionSource::kLength, "/ring/evaporation_ln_m_per_s", 0, 0, 2,
+     "points of the ring tables' evaporation table"},
 };
 
 constexpr DatasetSpec kDatasets[] = {
@@ -430,6 +469,448 @@ constexpr DatasetSpec kDatasets[] = {
      .axes = axis("/sapphire/limits/strength_temps_K"),
      .uncertainty = "design minima (PHYSICS.md: 400 MPa at 20 C, 275 MPa at 500 C); the "
                     "safety factor covers the scatter of a brittle part"},
+
+    // ---- /sapphire/drive (since 1.1): what the loop needs to feed the reduced model's
+    //      inputs (offline::BoreZoneLayout of the model, offline/sapphire_model.hpp): the
+    //      friction heat per zone as the area mean over the zone's bore patch, the gas
+    //      side's axial variation as the last input with the design-point value.
+    {.path = "/sapphire/drive/zones_around",
+     .type = ET::kInt32,
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "heat-input zone columns round the bore (zone index j * zones_around + c)",
+     .min_value = 1,
+     .since_minor = 1},
+    {.path = "/sapphire/drive/zones_axial",
+     .type = ET::kInt32,
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "heat-input zone rows along the bore",
+     .min_value = 1,
+     .since_minor = 1},
+    {.path = "/sapphire/drive/theta_start_rad",
+     .shape = shape(fixed(1)),
+     .units = "rad",
+     .description = "angle of the first zone column boundary from the thrust side (bore phi)",
+     .since_minor = 1},
+    {.path = "/sapphire/drive/z_min_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "upper edge of the first zone row, mesh z (mesh z = deck z - mesh_z_offset_m)",
+     .since_minor = 1},
+    {.path = "/sapphire/drive/z_max_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "lower edge of the last zone row, mesh z (> z_min_m)",
+     .since_minor = 1},
+    {.path = "/sapphire/drive/mesh_z_offset_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "deck z of the mesh z = 0 (sapphire.top_end_z_m)",
+     .min_value = 0,
+     .since_minor = 1},
+    {.path = "/sapphire/drive/pattern_input",
+     .type = ET::kInt32,
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description =
+         "1: the last input column is the gas-side pattern input (zone_count = zones_around * "
+         "zones_axial + 1); 0: none (zone_count = zones_around * zones_axial)",
+     .min_value = 0,
+     .max_value = 1,
+     .since_minor = 1},
+    {.path = "/sapphire/drive/pattern_design_W_per_m2",
+     .shape = shape(fixed(1)),
+     .units = "W/m^2",
+     .description =
+         "value of the pattern input at the design point (max |q_gas| of the cycle-averaged gas "
+         "side, offline::pattern_scale_W_per_m2; 0 without a pattern)",
+     .uncertainty = "the cycle-averaged gas side of offline/thermal_loads.hpp (Woschni); the "
+                    "pattern reproduces its axial shape exactly",
+     .since_minor = 1},
+    {.path = "/sapphire/drive/friction_to_bore_fraction",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "share of the ring friction power that heats the bore "
+                    "(sapphire.friction_to_bore_fraction)",
+     .min_value = 0,
+     .max_value = 1,
+     .since_minor = 1},
+
+    // ---- /ring (since 1.1): models::RingTablesView (ring_tables.hpp), from
+    //      offline::generate_ring_tables; the estimator's ring data below.
+    {.path = "/ring/sigma_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "composite roughness sigma the tables were made for",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/width_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "ring axial width b of the tables",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/curvature_per_m",
+     .shape = shape(fixed(1)),
+     .units = "1/m",
+     .description = "alpha = 4 delta_eff / b^2 of the load scales (ring_tables.hpp)",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/below_ring_factor",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "r = p_bottom / p_top baked into the face tables",
+     .min_value = 0,
+     .since_minor = 1},
+    {.path = "/ring/boundary_friction",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "mu_b of the asperity friction",
+     .min_value = 0,
+     .max_value = 1,
+     .since_minor = 1},
+    {.path = "/ring/regime_share",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "load share below which a load component is absent (regime)",
+     .min_value = 0,
+     .max_value = 1,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/upstroke/film_axis",
+     .shape = shape(dim("up_film_nodes")),
+     .units = "1",
+     .description = "upstroke face (top edge leads, ring moving towards the head): X = ln(h/sigma "
+                    "- 1); clamped outside (held, "
+                    "flagged out of range); h <= sigma carries no hydrodynamic load",
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/upstroke/supply_axis",
+     .shape = shape(dim("up_supply_nodes")),
+     .units = "1",
+     .description = "upstroke face: eta = (psi - psi_det)/(1 - psi_det), psi = U h_bar / q_fl; "
+                    "covers [0, 1] (psi >= 1 flooded, psi < psi_det detached: exact, not "
+                    "extrapolated)",
+     .min_value = 0,
+     .max_value = 1,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/upstroke/gas_axis",
+     .shape = shape(dim("up_gas_nodes")),
+     .units = "1",
+     .description = "upstroke face: G = g/N, gas share of the source, nodes (k/K)^3; covers [0, 1]",
+     .min_value = 0,
+     .max_value = 1,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/upstroke/squeeze_axis",
+     .shape = shape(dim("up_squeeze_nodes")),
+     .units = "1",
+     .description = "upstroke face: S = (c/N)/(1 - G), signed squeeze share, nodes +-(j/J)^3; "
+                    "covers [-1, 1]",
+     .min_value = -1,
+     .max_value = 1,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/upstroke/axis_uniform",
+     .type = ET::kUInt8,
+     .shape = shape(dim("axis_count")),
+     .units = "1",
+     .description = "per axis (film, supply, gas, squeeze) 1 when its nodes are equally spaced "
+                    "(O(1) lookup by division), else 0 (bisection); the loader checks it",
+     .min_value = 0,
+     .max_value = 1,
+     .since_minor = 1},
+    {.path = "/ring/upstroke/values",
+     .type = ET::kFloat32,
+     .rank = 5,
+     .shape = shape(dim("up_film_nodes"), dim("up_supply_nodes"), dim("up_gas_nodes"),
+                    dim("up_squeeze_nodes"), dim("face_quantities")),
+     .units = "1",
+     .description = "upstroke face table, C order [X, eta, G, S, q]: q = f_load = F_h/N, "
+                    "f_fric = F_visc/N, f_x1 = x1/b, f_q = film_left a/(N h) (ring_tables.hpp)",
+     .axes = {"/ring/upstroke/film_axis",
+              "/ring/upstroke/supply_axis",
+              "/ring/upstroke/gas_axis",
+              "/ring/upstroke/squeeze_axis",
+              {}},
+     .uncertainty =
+         "multilinear interpolation between section solves: off-grid film p95 2.4 %, starved "
+         "friction 2 %, film at firing TDC 0.3 % on the default grid "
+         "(offline/ring_tables.hpp RingTableGrid); float32 storage 6e-8 relative",
+     .since_minor = 1},
+    {.path = "/ring/upstroke/flooded_inlet",
+     .rank = 3,
+     .shape = shape(dim("up_film_nodes"), dim("up_gas_nodes"), dim("up_squeeze_nodes")),
+     .units = "1",
+     .description =
+         "upstroke face: f_in = mu q_fl/(N h), the flooded inlet flux, C order [X, G, S]",
+     .axes = {"/ring/upstroke/film_axis",
+              "/ring/upstroke/gas_axis",
+              "/ring/upstroke/squeeze_axis",
+              {},
+              {}},
+     .uncertainty = "as the face values (interpolation between section solves)",
+     .since_minor = 1},
+    {.path = "/ring/upstroke/detach_psi",
+     .rank = 3,
+     .shape = shape(dim("up_film_nodes"), dim("up_gas_nodes"), dim("up_squeeze_nodes")),
+     .units = "1",
+     .description = "upstroke face: psi_det = min q(x1)/q_fl, below it no attached film, C order "
+                    "[X, G, S]",
+     .min_value = 0,
+     .max_value = 1,
+     .axes = {"/ring/upstroke/film_axis",
+              "/ring/upstroke/gas_axis",
+              "/ring/upstroke/squeeze_axis",
+              {},
+              {}},
+     .uncertainty = "minimum by 48 samples + golden section (offline/ring_tables.cpp)",
+     .since_minor = 1},
+    {.path = "/ring/downstroke/film_axis",
+     .shape = shape(dim("down_film_nodes")),
+     .units = "1",
+     .description = "downstroke face (bottom edge leads, ring moving towards the crankcase): X = "
+                    "ln(h/sigma - 1); clamped outside (held, "
+                    "flagged out of range); h <= sigma carries no hydrodynamic load",
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/downstroke/supply_axis",
+     .shape = shape(dim("down_supply_nodes")),
+     .units = "1",
+     .description = "downstroke face: eta = (psi - psi_det)/(1 - psi_det), psi = U h_bar / q_fl; "
+                    "covers [0, 1] (psi >= 1 flooded, psi < psi_det detached: exact, not "
+                    "extrapolated); one node (1): the downstroke is always flooded",
+     .min_value = 0,
+     .max_value = 1,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/downstroke/gas_axis",
+     .shape = shape(dim("down_gas_nodes")),
+     .units = "1",
+     .description =
+         "downstroke face: G = g/N, gas share of the source, nodes (k/K)^3; covers [0, 1]",
+     .min_value = 0,
+     .max_value = 1,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/downstroke/squeeze_axis",
+     .shape = shape(dim("down_squeeze_nodes")),
+     .units = "1",
+     .description = "downstroke face: S = (c/N)/(1 - G), signed squeeze share, nodes +-(j/J)^3; "
+                    "covers [-1, 1]",
+     .min_value = -1,
+     .max_value = 1,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 1},
+    {.path = "/ring/downstroke/axis_uniform",
+     .type = ET::kUInt8,
+     .shape = shape(dim("axis_count")),
+     .units = "1",
+     .description = "per axis (film, supply, gas, squeeze) 1 when its nodes are equally spaced "
+                    "(O(1) lookup by division), else 0 (bisection); the loader checks it",
+     .min_value = 0,
+     .max_value = 1,
+     .since_minor = 1},
+    {.path = "/ring/downstroke/values",
+     .type = ET::kFloat32,
+     .rank = 5,
+     .shape = shape(dim("down_film_nodes"), dim("down_supply_nodes"), dim("down_gas_nodes"),
+                    dim("down_squeeze_nodes"), dim("face_quantities")),
+     .units = "1",
+     .description = "downstroke face table, C order [X, eta, G, S, q]: q = f_load = F_h/N, "
+                    "f_fric = F_visc/N, f_x1 = x1/b, f_q = film_left a/(N h) (ring_tables.hpp)",
+     .axes = {"/ring/downstroke/film_axis",
+              "/ring/downstroke/supply_axis",
+              "/ring/downstroke/gas_axis",
+              "/ring/downstroke/squeeze_axis",
+              {}},
+     .uncertainty =
+         "multilinear interpolation between section solves: off-grid film p95 2.4 %, starved "
+         "friction 2 %, film at firing TDC 0.3 % on the default grid "
+         "(offline/ring_tables.hpp RingTableGrid); float32 storage 6e-8 relative",
+     .since_minor = 1},
+    {.path = "/ring/downstroke/flooded_inlet",
+     .rank = 3,
+     .shape = shape(dim("down_film_nodes"), dim("down_gas_nodes"), dim("down_squeeze_nodes")),
+     .units = "1",
+     .description =
+         "downstroke face: f_in = mu q_fl/(N h), the flooded inlet flux, C order [X, G, S]",
+     .axes = {"/ring/downstroke/film_axis",
+              "/ring/downstroke/gas_axis",
+              "/ring/downstroke/squeeze_axis",
+              {},
+              {}},
+     .uncertainty = "as the face values (interpolation between section solves)",
+     .since_minor = 1},
+    {.path = "/ring/downstroke/detach_psi",
+     .rank = 3,
+     .shape = shape(dim("down_film_nodes"), dim("down_gas_nodes"), dim("down_squeeze_nodes")),
+     .units = "1",
+     .description = "downstroke face: psi_det = min q(x1)/q_fl, below it no attached film, C order "
+                    "[X, G, S]",
+     .min_value = 0,
+     .max_value = 1,
+     .axes = {"/ring/downstroke/film_axis",
+              "/ring/downstroke/gas_axis",
+              "/ring/downstroke/squeeze_axis",
+              {},
+              {}},
+     .uncertainty = "minimum by 48 samples + golden section (offline/ring_tables.cpp)",
+     .since_minor = 1},
+    {.path = "/ring/asperity_lambda0",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "lambda = h/sigma of the first asperity-table point",
+     .since_minor = 1},
+    {.path = "/ring/asperity_dlambda",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "asperity-table spacing in lambda",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/asperity_ln_N_per_m",
+     .shape = shape(dim("asperity_points")),
+     .units = "ln(N/m)",
+     .description =
+         "Greenwood-Tripp asperity load ln F_a (eqs. 11, 14) against lambda = h/sigma; below "
+         "lambda0 continued with the first slope, beyond the table 0; uniform grid x0 + i dx",
+     .uncertainty = "the section solver's own quadrature; ln-linear interpolation",
+     .since_minor = 1},
+    {.path = "/ring/viscosity_T0_K",
+     .shape = shape(fixed(1)),
+     .units = "K",
+     .description = "temperature of the first viscosity-table point",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/viscosity_dT_K",
+     .shape = shape(fixed(1)),
+     .units = "K",
+     .description = "viscosity-table spacing",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/viscosity_ln_Pa_s",
+     .shape = shape(dim("ring_viscosity_points")),
+     .units = "ln(Pa s)",
+     .description = "ln mu(T) of the configured law; held at the end values outside (flagged); "
+                    "uniform grid x0 + i dx",
+     .uncertainty =
+         "ln-linear interpolation on the grid; the law: Vogel and Walther differ by 1-3 %",
+     .since_minor = 1},
+    {.path = "/ring/evaporation_T0_K",
+     .shape = shape(fixed(1)),
+     .units = "K",
+     .description = "temperature of the first evaporation-table point",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/evaporation_dT_K",
+     .shape = shape(fixed(1)),
+     .units = "K",
+     .description = "evaporation-table spacing",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/evaporation_ln_m_per_s",
+     .shape = shape(dim("ring_evaporation_points")),
+     .units = "ln(m/s)",
+     .description = "ln of the film evaporation rate m''/rho (eq. 23) at the configured gas side; "
+                    "held at the end values outside (flagged); uniform grid x0 + i dx",
+     .uncertainty = "as /lubricant/evaporation_film_rate_m_per_s",
+     .since_minor = 1},
+
+    // ---- /ring/estimator (since 1.1): models::RingEstimatorDataView (ring_estimator.hpp),
+    //      from offline::make_ring_estimator_data; the rest of its geometry is /engine.
+    {.path = "/ring/estimator/compliance_m_per_N_per_m",
+     .rank = 2,
+     .shape = shape(dim("ring_nodes"), dim("ring_nodes")),
+     .units = "m/(N/m)",
+     .description = "ring bending compliance C, N x N row-major (rigid modes projected out; "
+                    "the ring FE of offline/ring_fe.hpp as the cycle solve uses it)",
+     .uncertainty = "the ring FE's discretisation (curved beam, one element per node pair)",
+     .since_minor = 1},
+    {.path = "/ring/estimator/dry_fit_clearance_m",
+     .shape = shape(dim("ring_nodes")),
+     .units = "m",
+     .description = "ring in the bore at top-ring reversal, no oil: clearance per node",
+     .since_minor = 1},
+    {.path = "/ring/estimator/distortion_m",
+     .rank = 2,
+     .shape = shape(dim("ring_nodes"), dim("bore_axial_cells")),
+     .units = "m",
+     .description = "bore distortion d(phi_i, z_k) at the bore cell centres, N x M row-major; "
+                    "absent: a round bore",
+     .required = false,
+     .since_minor = 1},
+    {.path = "/ring/estimator/elastic_pressure_Pa",
+     .shape = shape(fixed(1)),
+     .units = "Pa",
+     .description = "p_e of the ring tension (eq. 16)",
+     .min_value = 0,
+     .since_minor = 1},
+    {.path = "/ring/estimator/ambient_pressure_Pa",
+     .shape = shape(fixed(1)),
+     .units = "Pa",
+     .description = "crankcase reference pressure, absolute",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/estimator/bore_z_top_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "top of the swept band (the bore film grid), z down from the deck",
+     .min_value = 0,
+     .since_minor = 1},
+    {.path = "/ring/estimator/bore_z_bottom_m",
+     .shape = shape(fixed(1)),
+     .units = "m",
+     .description = "bottom of the swept band, z down from the deck (> bore_z_top_m)",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/estimator/ring_wear_coefficient",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "Archard k of the ring face (eq. 1)",
+     .min_value = 0,
+     .uncertainty = "calibration input (PHYSICS.md): only k/H matters",
+     .since_minor = 1},
+    {.path = "/ring/estimator/ring_hardness_Pa",
+     .shape = shape(fixed(1)),
+     .units = "Pa",
+     .description = "hardness H of the ring face (eq. 1)",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
+    {.path = "/ring/estimator/bore_wear_coefficient",
+     .shape = shape(fixed(1)),
+     .units = "1",
+     .description = "Archard k of the bore (eq. 1)",
+     .min_value = 0,
+     .uncertainty = "calibration input (PHYSICS.md): only k/H matters",
+     .since_minor = 1},
+    {.path = "/ring/estimator/bore_hardness_Pa",
+     .shape = shape(fixed(1)),
+     .units = "Pa",
+     .description = "hardness H of the bore (eq. 1)",
+     .min_value = 0,
+     .min_exclusive = true,
+     .since_minor = 1},
 };
 
 constexpr ArtefactSchema kSchema{kArtefactSchemaName,
@@ -493,6 +974,8 @@ double element(const DatasetValues& v, std::size_t k) {
       return v.i32[k];
     case ET::kUInt8:
       return v.u8[k];
+    case ET::kFloat32:
+      return v.f32[k];
   }
   return 0.0;
 }
@@ -541,6 +1024,8 @@ const char* to_string(ElementType t) noexcept {
       return "int32";
     case ET::kUInt8:
       return "uint8";
+    case ET::kFloat32:
+      return "float32";
   }
   return "?";
 }
@@ -553,6 +1038,8 @@ std::size_t element_size(ElementType t) noexcept {
       return 4;
     case ET::kUInt8:
       return 1;
+    case ET::kFloat32:
+      return 4;
   }
   return 0;
 }
@@ -634,6 +1121,8 @@ std::size_t DatasetValues::size() const noexcept {
       return i32.size();
     case ET::kUInt8:
       return u8.size();
+    case ET::kFloat32:
+      return f32.size();
   }
   return 0;
 }
@@ -774,11 +1263,12 @@ SchemaFinding check_datasets(const ArtefactSchema& schema, int file_minor,
     if (d == nullptr) continue;
     const DatasetValues& v = d->values;
     const std::size_t n = v.size();
-    if (v.type == ET::kFloat64) {
+    if (v.type == ET::kFloat64 || v.type == ET::kFloat32) {
       for (std::size_t k = 0; k < n; ++k) {
-        if (!std::isfinite(v.f64[k])) {
+        const double x = element(v, k);
+        if (!std::isfinite(x)) {
           return fault(SchemaFault::kNonFinite, s.path,
-                       "non-finite value " + num(v.f64[k]) + " at index " + index_text(v.dims, k));
+                       "non-finite value " + num(x) + " at index " + index_text(v.dims, k));
         }
       }
     }

@@ -48,4 +48,29 @@ TableLookup interpolate(std::span<const double> x, std::span<const double> y, do
   return {lerp(x[i - 1], x[i], y[i - 1], y[i], xq), true};
 }
 
+int SapphireDriveView::zone_of(double phi_rad, double deck_z_m) const noexcept {
+  if (zones_around < 1 || zones_axial < 1 || !(z_max_m > z_min_m) || !std::isfinite(phi_rad) ||
+      !std::isfinite(deck_z_m)) {
+    return -1;
+  }
+  // The arithmetic of offline::bore_zone_map (thermal_rom.cpp: angle_column, axial_row), so a
+  // point lands in the zone the model was built with: a point within 1e-9 rad below a column
+  // edge counts in the next column.
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  constexpr double kSlack_rad = 1e-9;
+  double rel = std::fmod(phi_rad - theta_start_rad + kSlack_rad, kTwoPi);
+  if (rel < 0.0) rel += kTwoPi;
+  rel -= kSlack_rad;
+  const int c =
+      std::clamp(static_cast<int>(std::floor((rel + kSlack_rad) / (kTwoPi / zones_around))), 0,
+                 zones_around - 1);
+  const double z = deck_z_m - mesh_z_offset_m;
+  const double slack = 1e-12 * std::max(1.0, std::abs(z_max_m - z_min_m));
+  if (z < z_min_m - slack || z > z_max_m + slack) return -1;
+  const int j = std::clamp(
+      static_cast<int>(std::floor((z - z_min_m) / ((z_max_m - z_min_m) / zones_axial) + 1e-9)), 0,
+      zones_axial - 1);
+  return j * zones_around + c;
+}
+
 }  // namespace ringguard::models

@@ -387,8 +387,14 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
              in.bore_temperature_K.size() == n * static_cast<std::size_t>(m_cells_)) &&
             (in.supplied_film_m.empty() || in.supplied_film_m.size() == n);
   for (std::size_t i = 0; ok && i < n; ++i) ok = finite_positive(in.film_temperature_K[i]);
-  for (std::size_t i = 0; ok && i < in.bore_temperature_K.size(); ++i) {
-    ok = finite_positive(in.bore_temperature_K[i]);
+  if (!in.bore_temperature_K.empty()) {  // only the rows refreshed this step are read
+    const int rows = std::min(set.evaporation_rows_per_step, m_cells_);
+    for (int r = 0; ok && r < rows; ++r) {
+      const int k = (rate_row_ + r) % m_cells_;
+      for (std::size_t i = 0; ok && i < n; ++i) {
+        ok = finite_positive(in.bore_temperature_K[i * static_cast<std::size_t>(m_cells_) + k]);
+      }
+    }
   }
   for (std::size_t i = 0; ok && i < in.supplied_film_m.size(); ++i) {
     ok = in.supplied_film_m[i] >= 0.0;  // +inf: flooded; NaN fails
@@ -469,10 +475,14 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     // F_L, stiffness and G at the films `hh` (into f_l_, k_, y_, r_); returns the merit.
     auto evaluate = [&](const Eigen::VectorXd& hh) noexcept {
       for (int i = 0; i < n_; ++i) {
-        const ReducedSection s = reduced_section(t, cond_[i], hh[i], true);
-        ++evaluations_;
-        last_[i] = s;
-        last_h_[i] = hh[i];
+        // The local solve (a) ended with an evaluation at its film: reused (every node is
+        // evaluated in (a) this step, so last_h_ is this step's).
+        if (last_h_[i] != hh[i]) {
+          last_[i] = reduced_section(t, cond_[i], hh[i], true);
+          last_h_[i] = hh[i];
+          ++evaluations_;
+        }
+        const ReducedSection& s = last_[i];
         f_l_[i] = s.load_hydro_N_per_m + s.load_asperity_N_per_m;
         k_[i] = std::max(-s.d_load_d_h, kStiffnessFloor * scale / hh[i]);
         tmp_[i] = hh[i] - d_[i];

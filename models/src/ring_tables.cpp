@@ -132,75 +132,135 @@ std::vector<double> signed_cubic_nodes(int j_max) {
   return v;
 }
 
-FaceSample sample_face(const FaceTableView& t, double X, double eta, double G,
-                       double S_hat) noexcept {
-  FaceSample out;
-  const Cell cx = locate(t.film, X);
-  const Cell cr = locate(t.supply, eta);
-  const Cell cg = locate(t.gas, G);
-  const Cell cs = locate(t.squeeze, S_hat);
-  out.out_of_range = !(X >= t.film.nodes.front() && X <= t.film.nodes.back());
-  const int nr = static_cast<int>(t.supply.nodes.size());
-  const int ng = static_cast<int>(t.gas.nodes.size());
-  const int ns = static_cast<int>(t.squeeze.nodes.size());
-  const int kr = nr > 1 ? 2 : 1, kg = ng > 1 ? 2 : 1, ks = ns > 1 ? 2 : 1;
-  const int kx = t.film.nodes.size() > 1 ? 2 : 1;
-  const double wx[2] = {1.0 - cx.w, cx.w}, dx[2] = {-cx.dw, cx.dw};
-  const double wr[2] = {1.0 - cr.w, cr.w}, dr[2] = {-cr.dw, cr.dw};
-  const double wg[2] = {1.0 - cg.w, cg.w}, dg[2] = {-cg.dw, cg.dw};
-  const double ws[2] = {1.0 - cs.w, cs.w}, ds[2] = {-cs.dw, cs.dw};
+namespace {
+
+// Offsets (in values) of the upper corner along each face axis; 0 on a one-node axis, so the
+// upper corner is the lower one (weight and derivative 0 there, see locate()).
+struct FaceCorners {
+  std::size_t base;             // index of the lower corner (iX, iη, iG, iŜ), in nodes
+  std::size_t ox, or_, og, os;  // upper-corner offsets, in nodes
+};
+
+inline FaceCorners face_corners(const FaceTableView& t, const Cell& cx, const Cell& cr,
+                                const Cell& cg, const Cell& cs) noexcept {
+  const std::size_t nr = t.supply.nodes.size();
+  const std::size_t ng = t.gas.nodes.size();
+  const std::size_t ns = t.squeeze.nodes.size();
+  FaceCorners k{};
+  k.base = ((static_cast<std::size_t>(cx.i) * nr + static_cast<std::size_t>(cr.i)) * ng +
+            static_cast<std::size_t>(cg.i)) *
+               ns +
+           static_cast<std::size_t>(cs.i);
+  k.os = ns > 1 ? 1 : 0;
+  k.og = ng > 1 ? ns : 0;
+  k.or_ = nr > 1 ? ng * ns : 0;
+  k.ox = t.film.nodes.size() > 1 ? nr * ng * ns : 0;
+  return k;
+}
+
+// Multilinear interpolation of the 16 corners as a tree of linear interpolations, the last
+// axis (Ŝ) first: each level halves the corners and carries the partial derivatives of the
+// load along the axes already reduced. Identical to Σ_corners Π w · f up to rounding
+// (≈ 20 operations per quantity instead of 16 products of four weights).
+FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const Cell& cg,
+                   const Cell& cs) noexcept {
+  const FaceCorners k = face_corners(t, cx, cr, cg, cs);
   const float* v = t.values.data();
-  for (int a = 0; a < kx; ++a) {
-    for (int b = 0; b < kr; ++b) {
-      for (int c = 0; c < kg; ++c) {
-        const std::size_t row =
-            ((static_cast<std::size_t>(cx.i + a) * nr + (cr.i + b)) * ng + (cg.i + c)) * ns + cs.i;
-        for (int d = 0; d < ks; ++d) {
-          const float* p = v + (row + d) * kFaceQuantities;
-          const double wxr = wx[a] * wr[b];
-          const double wgs = wg[c] * ws[d];
-          const double w = wxr * wgs;
-          out.q[0] += w * p[0];
-          out.q[1] += w * p[1];
-          out.q[2] += w * p[2];
-          out.q[3] += w * p[3];
-          out.d_load_dX += dx[a] * wr[b] * wgs * p[0];
-          out.d_load_deta += wx[a] * dr[b] * wgs * p[0];
-          out.d_load_dG += wxr * dg[c] * ws[d] * p[0];
-          out.d_load_dS += wxr * wg[c] * ds[d] * p[0];
+  constexpr int kq = kFaceQuantities;
+  // Level Ŝ: 8 (X, η, G) corners.
+  double q8[8][kq], ds8[8];
+  for (int a = 0; a < 2; ++a) {
+    for (int b = 0; b < 2; ++b) {
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t n0 =
+            k.base + (a != 0 ? k.ox : 0) + (b != 0 ? k.or_ : 0) + (c != 0 ? k.og : 0);
+        const float* p0 = v + n0 * kq;
+        const float* p1 = v + (n0 + k.os) * kq;
+        const int j = (a * 2 + b) * 2 + c;
+        for (int q = 0; q < kq; ++q) {
+          const double f0 = p0[q];
+          q8[j][q] = f0 + cs.w * (static_cast<double>(p1[q]) - f0);
         }
+        ds8[j] = static_cast<double>(p1[0]) - static_cast<double>(p0[0]);
       }
     }
   }
+  // Level G: 4 (X, η) corners.
+  double q4[4][kq], ds4[4], dg4[4];
+  for (std::size_t j = 0; j < 4; ++j) {
+    const double* lo = q8[2 * j];
+    const double* hi = q8[2 * j + 1];
+    for (int q = 0; q < kq; ++q) q4[j][q] = lo[q] + cg.w * (hi[q] - lo[q]);
+    ds4[j] = ds8[2 * j] + cg.w * (ds8[2 * j + 1] - ds8[2 * j]);
+    dg4[j] = hi[0] - lo[0];
+  }
+  // Level η: 2 X corners.
+  double q2[2][kq], ds2[2], dg2[2], dr2[2];
+  for (std::size_t j = 0; j < 2; ++j) {
+    const double* lo = q4[2 * j];
+    const double* hi = q4[2 * j + 1];
+    for (int q = 0; q < kq; ++q) q2[j][q] = lo[q] + cr.w * (hi[q] - lo[q]);
+    ds2[j] = ds4[2 * j] + cr.w * (ds4[2 * j + 1] - ds4[2 * j]);
+    dg2[j] = dg4[2 * j] + cr.w * (dg4[2 * j + 1] - dg4[2 * j]);
+    dr2[j] = hi[0] - lo[0];
+  }
+  // Level X.
+  FaceSample out;
+  for (int q = 0; q < kq; ++q) out.q[q] = q2[0][q] + cx.w * (q2[1][q] - q2[0][q]);
+  out.d_load_dS = (ds2[0] + cx.w * (ds2[1] - ds2[0])) * cs.dw;
+  out.d_load_dG = (dg2[0] + cx.w * (dg2[1] - dg2[0])) * cg.dw;
+  out.d_load_deta = (dr2[0] + cx.w * (dr2[1] - dr2[0])) * cr.dw;
+  out.d_load_dX = (q2[1][0] - q2[0][0]) * cx.dw;
+  return out;
+}
+
+// Trilinear (X, G, Ŝ) column, same tree.
+ColumnSample column_at(const FaceTableView& t, const double* v, const Cell& cx, const Cell& cg,
+                       const Cell& cs) noexcept {
+  const std::size_t ng = t.gas.nodes.size();
+  const std::size_t ns = t.squeeze.nodes.size();
+  const std::size_t base =
+      (static_cast<std::size_t>(cx.i) * ng + static_cast<std::size_t>(cg.i)) * ns +
+      static_cast<std::size_t>(cs.i);
+  const std::size_t os = ns > 1 ? 1 : 0;
+  const std::size_t og = ng > 1 ? ns : 0;
+  const std::size_t ox = t.film.nodes.size() > 1 ? ng * ns : 0;
+  double f4[4], ds4[4];
+  for (int a = 0; a < 2; ++a) {
+    for (int c = 0; c < 2; ++c) {
+      const double* p = v + base + (a != 0 ? ox : 0) + (c != 0 ? og : 0);
+      const int j = a * 2 + c;
+      f4[j] = p[0] + cs.w * (p[os] - p[0]);
+      ds4[j] = p[os] - p[0];
+    }
+  }
+  double f2[2], ds2[2], dg2[2];
+  for (std::size_t j = 0; j < 2; ++j) {
+    f2[j] = f4[2 * j] + cg.w * (f4[2 * j + 1] - f4[2 * j]);
+    ds2[j] = ds4[2 * j] + cg.w * (ds4[2 * j + 1] - ds4[2 * j]);
+    dg2[j] = f4[2 * j + 1] - f4[2 * j];
+  }
+  ColumnSample out;
+  out.value = f2[0] + cx.w * (f2[1] - f2[0]);
+  out.d_dS = (ds2[0] + cx.w * (ds2[1] - ds2[0])) * cs.dw;
+  out.d_dG = (dg2[0] + cx.w * (dg2[1] - dg2[0])) * cg.dw;
+  out.d_dX = (f2[1] - f2[0]) * cx.dw;
+  return out;
+}
+
+}  // namespace
+
+FaceSample sample_face(const FaceTableView& t, double X, double eta, double G,
+                       double S_hat) noexcept {
+  FaceSample out = face_at(t, locate(t.film, X), locate(t.supply, eta), locate(t.gas, G),
+                           locate(t.squeeze, S_hat));
+  out.out_of_range = !(X >= t.film.nodes.front() && X <= t.film.nodes.back());
   return out;
 }
 
 ColumnSample sample_column(const FaceTableView& t, std::span<const double> column, double X,
                            double G, double S_hat) noexcept {
-  ColumnSample out;
-  const Cell cx = locate(t.film, X);
-  const Cell cg = locate(t.gas, G);
-  const Cell cs = locate(t.squeeze, S_hat);
-  const int ng = static_cast<int>(t.gas.nodes.size());
-  const int ns = static_cast<int>(t.squeeze.nodes.size());
-  const int kx = t.film.nodes.size() > 1 ? 2 : 1, kg = ng > 1 ? 2 : 1, ks = ns > 1 ? 2 : 1;
-  const double wx[2] = {1.0 - cx.w, cx.w}, dx[2] = {-cx.dw, cx.dw};
-  const double wg[2] = {1.0 - cg.w, cg.w}, dg[2] = {-cg.dw, cg.dw};
-  const double ws[2] = {1.0 - cs.w, cs.w}, ds[2] = {-cs.dw, cs.dw};
-  const double* v = column.data();
-  for (int a = 0; a < kx; ++a) {
-    for (int c = 0; c < kg; ++c) {
-      const std::size_t row = (static_cast<std::size_t>(cx.i + a) * ng + (cg.i + c)) * ns + cs.i;
-      for (int d = 0; d < ks; ++d) {
-        const double f = v[row + d];
-        out.value += wx[a] * wg[c] * ws[d] * f;
-        out.d_dX += dx[a] * wg[c] * ws[d] * f;
-        out.d_dG += wx[a] * dg[c] * ws[d] * f;
-        out.d_dS += wx[a] * wg[c] * ds[d] * f;
-      }
-    }
-  }
-  return out;
+  return column_at(t, column.data(), locate(t.film, X), locate(t.gas, G), locate(t.squeeze, S_hat));
 }
 
 TableValue sample_uniform(const UniformTableView& t, double x) noexcept {
@@ -319,10 +379,14 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   // ψ = (a/N)·α·h̄/f_in. Flooded (ψ = 1) when the supply covers the flooded film's intake.
   // Then η = (ψ − ψ_det)/(1 − ψ_det); below ψ_det the film detaches.
   double eta = 1.0, deta = 0.0;
+  // The (X, G, Ŝ) cells are shared by the two columns and the face table.
+  const Cell cx = locate(face.film, X);
+  const Cell cg = locate(face.gas, G);
+  const Cell cs_cell = locate(face.squeeze, S);
   const bool starving = !down && u > 0.0 && c.supplied_film_m > 0.0 &&
                         std::isfinite(c.supplied_film_m) && n_src > 0.0;
   if (starving) {
-    const ColumnSample in = sample_column(face, face.flooded_inlet, X, G, S);
+    const ColumnSample in = column_at(face, face.flooded_inlet.data(), cx, cg, cs_cell);
     if (in.value > 0.0) {
       const double share = a / n_src;
       const double dshare = (da * n_src - a * dn) / (n_src * n_src);
@@ -331,7 +395,7 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
       if (psi < 1.0) {
         const double dfin = in.d_dX * dX + in.d_dG * dG + in.d_dS * dS;
         const double dpsi = k * (dshare * in.value - share * dfin) / (in.value * in.value);
-        const ColumnSample det = sample_column(face, face.detach_psi, X, G, S);
+        const ColumnSample det = column_at(face, face.detach_psi.data(), cx, cg, cs_cell);
         const double pd = std::clamp(det.value, 0.0, 1.0 - 1e-9);
         if (psi < pd) {  // no attached film carries the supply: asperities only
           out.detached = true;
@@ -345,8 +409,8 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
       }
     }
   }
-  const FaceSample fs = sample_face(face, X, eta, G, S);
-  out.out_of_range = fs.out_of_range;
+  const FaceSample fs = face_at(face, cx, locate(face.supply, eta), cg, cs_cell);
+  out.out_of_range = !(X >= face.film.nodes.front() && X <= face.film.nodes.back());
   const double f = fs.q[kLoad];
   out.load_hydro_N_per_m = n_src * f;
   double d_hydro = 0.0;

@@ -39,6 +39,31 @@ void mat_vec(std::span<const double> a, std::size_t rows, std::span<const double
   }
 }
 
+// y += Σ_{j0 ≤ j < j1} x_j A(:, j): columns [j0, j1) of mat_vec, carrying the running sums
+// in y. Started from y = 0 and run over consecutive column ranges it performs mat_vec's
+// additions in mat_vec's order (8-row blocks, then single rows, j ascending), so the result
+// is bit-identical to mat_vec(…, accumulate = false): the phased step (sapphire_risk.hpp)
+// equals step() exactly.
+void mat_vec_columns(std::span<const double> a, std::size_t rows, std::span<const double> x,
+                     std::size_t j0, std::size_t j1, double* y) noexcept {
+  constexpr std::size_t kBlock = 8;
+  using Block = Eigen::Matrix<double, static_cast<int>(kBlock), 1>;
+  std::size_t i0 = 0;
+  for (; i0 + kBlock <= rows; i0 += kBlock) {
+    Eigen::Map<Block> out(y + i0);
+    Block acc = out;
+    for (std::size_t j = j0; j < j1; ++j) {
+      acc += x[j] * Eigen::Map<const Block>(a.data() + j * rows + i0);
+    }
+    out = acc;
+  }
+  for (std::size_t i = i0; i < rows; ++i) {
+    double sum = y[i];
+    for (std::size_t j = j0; j < j1; ++j) sum += a[j * rows + i] * x[j];
+    y[i] = sum;
+  }
+}
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -198,6 +223,12 @@ SapphireRiskModel::SapphireRiskModel(const SapphireRomView& view)
   sigma1_.assign(sz(view_.stress_point_count), kNaN);
   history_.assign(view_.surface_nodes.size(), 0.0);
   rate_.assign(view_.surface_nodes.size(), 0.0);
+  phase_z_.assign(r, 0.0);
+  phase_bu_.assign(r, 0.0);
+  phase_node_v_.assign(sz(view_.node_count), 0.0);
+  phase_cam_v_.assign(sz(view_.camera_count), 0.0);
+  phase_stress_.assign(3 * sz(view_.stress_point_count), 0.0);
+  phase_u_.assign(u_.size(), 0.0);
   // Scratch: the camera zone means of V, the innovations, the pre-correction temperatures.
   innovation_.assign(2 * sz(view_.camera_count) + sz(view_.node_count), 0.0);
   // Exponentially weighted history L⁺ = L + β (T − L), β = 1 − e^(−Δt/τ); on a ramp of
@@ -298,13 +329,130 @@ SapphireStatus SapphireRiskModel::step(std::span<const double> zone_flux_W_per_m
   mat_vec(view_.input, z_.size(), u_, z_next_.data(), true);
   if (!all_finite(z_next_)) return SapphireStatus::kNonFiniteState;
   z_.swap(z_next_);
-  const bool in_range = update_outputs();
+  return finish_step(update_outputs());
+}
+
+SapphireStatus SapphireRiskModel::finish_step(bool in_range) noexcept {
   for (std::size_t i = 0; i < history_.size(); ++i) {
     const double t = node_t_[sz(view_.surface_nodes[i])];
     history_[i] += history_beta_ * (t - history_[i]);
     rate_[i] = (t - history_[i]) * rate_gain_per_s_;
   }
   return update_risk(in_range) ? SapphireStatus::kOk : SapphireStatus::kOutOfTableRange;
+}
+
+// Phased step. Work segments in order, each a matrix–vector product done column range by
+// column range: A_d z, B_d u (into their own sums, added as step() adds them), then the
+// node, camera and stress rows at the new state; the last phase converts, corrects and
+// commits (update_outputs' per-row work on the precomputed products, then finish_step()).
+namespace {
+constexpr int kPhaseSegments = 5;
+}
+
+std::size_t SapphireRiskModel::segment_rows(int seg) const noexcept {
+  switch (seg) {
+    case 0:
+    case 1:
+      return z_.size();
+    case 2:
+      return node_v_.size();
+    case 3:
+      return cam_t_.size();
+    default:
+      return stress_.size();
+  }
+}
+
+std::size_t SapphireRiskModel::segment_cols(int seg) const noexcept {
+  return seg == 1 ? u_.size() : z_.size();
+}
+
+SapphireStatus SapphireRiskModel::begin_phased_step(std::span<const double> zone_flux_W_per_m2,
+                                                    int phases) noexcept {
+  if (status_ != SapphireStatus::kOk) return status_;
+  if (zone_flux_W_per_m2.size() != sz(view_.zone_count)) return SapphireStatus::kSizeMismatch;
+  if (!all_finite(zone_flux_W_per_m2)) return SapphireStatus::kNonFiniteInput;
+  std::copy(u_.begin(), u_.end(), phase_u_.begin());  // the ambient inputs as of now
+  std::copy(zone_flux_W_per_m2.begin(), zone_flux_W_per_m2.end(), phase_u_.begin());
+  std::fill(phase_z_.begin(), phase_z_.end(), 0.0);
+  std::fill(phase_bu_.begin(), phase_bu_.end(), 0.0);
+  std::fill(phase_node_v_.begin(), phase_node_v_.end(), 0.0);
+  std::fill(phase_cam_v_.begin(), phase_cam_v_.end(), 0.0);
+  std::fill(phase_stress_.begin(), phase_stress_.end(), 0.0);
+  phase_work_total_ = 0;
+  for (int seg = 0; seg < kPhaseSegments; ++seg) {
+    phase_work_total_ += segment_rows(seg) * segment_cols(seg);
+  }
+  phases_ = std::max(phases, 1);
+  phase_ = 0;
+  phase_seg_ = 0;
+  phase_col_ = 0;
+  phase_work_done_ = 0;
+  phase_pending_ = true;
+  return SapphireStatus::kOk;
+}
+
+bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
+  if (!phase_pending_) return false;
+  ++phase_;
+  const std::size_t target =
+      phase_ >= phases_ ? phase_work_total_ : phase_work_total_ * sz(phase_) / sz(phases_);
+  while (phase_seg_ < kPhaseSegments && phase_work_done_ < target) {
+    const std::size_t rows = segment_rows(phase_seg_);
+    const std::size_t cols = segment_cols(phase_seg_);
+    if (rows == 0 || phase_col_ >= cols) {
+      ++phase_seg_;
+      phase_col_ = 0;
+      if (phase_seg_ == 2) {  // the new state z⁺ = A_d z + B_d u, as step() forms it
+        for (std::size_t j = 0; j < phase_z_.size(); ++j) phase_z_[j] += phase_bu_[j];
+        if (!all_finite(phase_z_)) {  // as step(): nothing changes
+          phase_pending_ = false;
+          result = SapphireStatus::kNonFiniteState;
+          return true;
+        }
+      }
+      continue;
+    }
+    const std::size_t want = (target - phase_work_done_ + rows - 1) / rows;
+    const std::size_t j1 = std::min(cols, phase_col_ + std::max<std::size_t>(want, 1));
+    switch (phase_seg_) {
+      case 0:
+        mat_vec_columns(view_.transition, rows, z_, phase_col_, j1, phase_z_.data());
+        break;
+      case 1:
+        mat_vec_columns(view_.input, rows, phase_u_, phase_col_, j1, phase_bu_.data());
+        break;
+      case 2:
+        mat_vec_columns(view_.node_output, rows, phase_z_, phase_col_, j1, phase_node_v_.data());
+        break;
+      case 3:
+        mat_vec_columns(view_.camera_output, rows, phase_z_, phase_col_, j1, phase_cam_v_.data());
+        break;
+      default:
+        mat_vec_columns(view_.stress_output, rows, phase_z_, phase_col_, j1, phase_stress_.data());
+        break;
+    }
+    phase_work_done_ += (j1 - phase_col_) * rows;
+    phase_col_ = j1;
+  }
+  if (phase_ < phases_) return false;
+  // Last phase: commit. The products are complete (the segments ran to their ends).
+  while (phase_seg_ < 2) {  // order-0 corner cases: a segment without work
+    ++phase_seg_;
+    if (phase_seg_ == 2) {
+      for (std::size_t j = 0; j < phase_z_.size(); ++j) phase_z_[j] += phase_bu_[j];
+      if (!all_finite(phase_z_)) {
+        phase_pending_ = false;
+        result = SapphireStatus::kNonFiniteState;
+        return true;
+      }
+    }
+  }
+  phase_pending_ = false;
+  z_.swap(phase_z_);
+  std::copy(phase_u_.begin(), phase_u_.begin() + view_.zone_count, u_.begin());  // as step()
+  result = finish_step(update_outputs_from(phase_node_v_, phase_cam_v_, phase_stress_));
+  return true;
 }
 
 SapphireStatus SapphireRiskModel::correct(std::span<const double> camera_temps_K,
@@ -348,15 +496,23 @@ SapphireStatus SapphireRiskModel::correct(std::span<const double> camera_temps_K
 }
 
 bool SapphireRiskModel::update_outputs() noexcept {
+  mat_vec(view_.node_output, node_v_.size(), z_, node_v_.data(), false);
+  mat_vec(view_.camera_output, cam_t_.size(), z_, innovation_.data(), false);
+  if (!stress_.empty()) mat_vec(view_.stress_output, stress_.size(), z_, stress_.data(), false);
+  return update_outputs_from(node_v_, std::span<const double>(innovation_.data(), cam_t_.size()),
+                             stress_);
+}
+
+bool SapphireRiskModel::update_outputs_from(std::span<const double> node_v,
+                                            std::span<const double> cam_v,
+                                            std::span<const double> stress) noexcept {
   bool in_range = true;
   const double t_ref = view_.reference_temp_K;
-  mat_vec(view_.node_output, node_v_.size(), z_, node_v_.data(), false);
+  if (node_v.data() != node_v_.data()) std::copy(node_v.begin(), node_v.end(), node_v_.begin());
   for (std::size_t i = 0; i < node_v_.size(); ++i) node_t_[i] = to_t(t_ref + node_v_[i], in_range);
-  double* cam_v = innovation_.data();
-  mat_vec(view_.camera_output, cam_t_.size(), z_, cam_v, false);
   for (std::size_t i = 0; i < cam_t_.size(); ++i) cam_t_[i] = to_t(t_ref + cam_v[i], in_range);
   if (!stress_.empty()) {
-    mat_vec(view_.stress_output, stress_.size(), z_, stress_.data(), false);
+    if (stress.data() != stress_.data()) std::copy(stress.begin(), stress.end(), stress_.begin());
     for (std::size_t row = 0; row < stress_.size(); ++row) {
       double corr = 0.0;
       for (auto e = sz(view_.stress_corr_row_begin[row]);

@@ -57,10 +57,10 @@ ErrorStats error_stats(std::vector<double>& e) {
   return s;
 }
 
-ValidationReport validate_estimator(const models::EngineConfig& base,
-                                    const std::vector<HeldOutPoint>& points,
-                                    const ValidationSettings& settings,
-                                    const models::RingTables* tables) {
+ValidationReport validate_estimator(
+    const models::EngineConfig& base, const std::vector<HeldOutPoint>& points,
+    const ValidationSettings& settings, const models::RingTables* tables,
+    const std::function<void(const ValidationProgress&)>& progress) {
   using Clock = std::chrono::steady_clock;
   ValidationReport report;
   models::RingTables own;
@@ -72,12 +72,15 @@ ValidationReport validate_estimator(const models::EngineConfig& base,
   const models::RingTablesView tv = tables->view();
   std::vector<double> all_h, all_dc;
 
-  for (const HeldOutPoint& point : points) {
+  for (std::size_t pi = 0; pi < points.size(); ++pi) {
+    const HeldOutPoint& point = points[pi];
     const models::EngineConfig cfg = apply(base, point);
     PointValidation pv;
     pv.label = point.label;
     const auto t0 = Clock::now();
-    const CycleResult full = run_cycles(cfg);
+    const CycleResult full = run_cycles(cfg, [&](const CycleProgress& p) {
+      if (progress) progress({pi, points.size(), p.cycle, p.max_cycles, p.step, p.steps});
+    });
     pv.full_solve_s = std::chrono::duration<double>(Clock::now() - t0).count();
     pv.cycles = full.cycles_run;
     pv.full_not_converged = full.nonconverged_steps;
@@ -113,13 +116,14 @@ ValidationReport validate_estimator(const models::EngineConfig& base,
     const double dtheta = 720.0 / steps;
     const double dt = dtheta / (6.0 * op.speed_rpm) / sub;
     const std::size_t sn = static_cast<std::size_t>(steps) * n;
-    std::vector<double> h(sn), fric(sn), fasp(sn), power(steps);
+    std::vector<double> h(sn), fric(sn), fasp(sn), sup(sn), left(sn), power(steps);
     std::vector<std::uint8_t> regime(sn);
     const models::CrankGeometry g = data.geometry.crank;
     const double omega = models::rpm_to_rad_per_s(op.speed_rpm);
     double est_s = 0.0;
     long est_steps = 0;
     for (int cycle = 1; cycle <= full.cycles_run; ++cycle) {
+      if (progress) progress({pi, points.size(), 0, full.cycles_run, cycle - 1, full.cycles_run});
       est.reset_wear();
       pv.estimator_not_converged = 0;
       for (int s = 0; s < steps; ++s) {
@@ -163,12 +167,16 @@ ValidationReport validate_estimator(const models::EngineConfig& base,
         const auto ff = est.friction_N_per_m();
         const auto fa = est.load_asperity_N_per_m();
         const auto rg = est.regime();
+        const auto su = est.supply_m();
+        const auto fl = est.film_left_m();
         power[s] = 0.0;
         for (int i = 0; i < n; ++i) {
           const std::size_t q = static_cast<std::size_t>(s) * n + i;
           h[q] = hh[i];
           fric[q] = ff[i];
           fasp[q] = fa[i];
+          sup[q] = su[i];
+          left[q] = fl[i];
           regime[q] = static_cast<std::uint8_t>(rg[i]);
         }
       }
@@ -179,7 +187,7 @@ ValidationReport validate_estimator(const models::EngineConfig& base,
     pv.coupling_iterations_per_step /= static_cast<double>(std::max<long>(est_steps, 1));
 
     // Comparison over the last cycle.
-    std::vector<double> eh, edc, ef, eun;
+    std::vector<double> eh, edc, ef, eun, esu, efl;
     double f_est = 0.0, f_full = 0.0, p_est = 0.0, p_full = 0.0, a_est = 0.0, a_full = 0.0;
     std::size_t agree = 0;
     std::vector<double> ring_f_est(steps, 0.0), ring_f_full(steps, 0.0);
@@ -190,6 +198,14 @@ ValidationReport validate_estimator(const models::EngineConfig& base,
         const std::size_t q = static_cast<std::size_t>(s) * n + i;
         const double e = rel(h[q], full.h_min_m[q]);
         (full.step_converged[s] == 0 ? eun : dc ? edc : eh).push_back(e);
+        const double s_full = full.supply_m[q];
+        if (!dc && full.ring_velocity_m_per_s[s] < 0.0 && std::isfinite(s_full) && s_full > 1e-9) {
+          esu.push_back(rel(sup[q], s_full));
+        }
+        const double l_full = full.film_left_m[q];
+        if (!dc && full.ring_velocity_m_per_s[s] > 0.0 && std::isfinite(l_full) && l_full > 1e-9) {
+          efl.push_back(rel(left[q], l_full));
+        }
         ring_f_est[s] += fric[q];
         ring_f_full[s] += full.friction_N_per_m[q];
         a_est += fasp[q];
@@ -229,6 +245,8 @@ ValidationReport validate_estimator(const models::EngineConfig& base,
     pv.h_min_dead_centres = error_stats(edc);
     pv.h_min_reference_unconverged = error_stats(eun);
     pv.friction_step = error_stats(ef);
+    pv.supply = error_stats(esu);
+    pv.film_left = error_stats(efl);
     pv.friction_mean_rel = rel(f_est, f_full);
     pv.friction_power_mean_rel = rel(p_est, p_full);
     pv.asperity_mean_rel = rel(a_est, a_full);

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -135,11 +136,9 @@ models::SectionInputs section_inputs(const models::EngineConfig& cfg) {
   return in;
 }
 
-models::RingTables generate_ring_tables(
-    const models::EngineConfig& cfg, const RingTableGrid& grid,
-    const std::function<void(const RingTableProgress&)>& progress, int threads,
-    RingTableReport* report) {
-  check_config(cfg);
+namespace {
+
+void check_grid(const RingTableGrid& grid) {
   if (grid.film_nodes < 2 || grid.supply_nodes < 2 || grid.gas_intervals < 1 ||
       grid.squeeze_intervals < 1 || grid.asperity_nodes < 2 ||
       !(grid.film_log_max > grid.film_log_min) ||
@@ -148,21 +147,72 @@ models::RingTables generate_ring_tables(
         "ring table grid: node counts ≥ 2 (intervals ≥ 1), ranges "
         "increasing, temperature step > 0");
   }
-  const auto t_start = std::chrono::steady_clock::now();
-  models::gt_tables_init();
-  const models::SectionInputs base = section_inputs(cfg);
-  const double sigma = cfg.bore.sigma_m;
-  const double b = cfg.ring.axial_width_m;
-  const double alpha = curvature_per_m(cfg);
-  const double factor = cfg.operating.below_ring_factor;
+}
 
+// Column c of the layout: face, (X, G, Ŝ) indices and its η node count.
+struct Column {
+  bool up{true};
+  std::size_t ix{0}, ig{0}, is{0}, npsi{1};
+};
+
+Column column_of(const models::RingTables& t, std::size_t col) {
+  const std::size_t nx = t.upstroke.film.size(), ng = t.upstroke.gas.size(),
+                    ns = t.upstroke.squeeze.size();
+  Column c;
+  c.up = col < nx * ng * ns;
+  std::size_t rem = c.up ? col : col - nx * ng * ns;
+  c.is = rem % ns;
+  rem /= ns;
+  c.ig = rem % ng;
+  c.ix = rem / ng;
+  c.npsi = (c.up ? t.upstroke : t.downstroke).supply.size();
+  return c;
+}
+
+// Columns of part `index` of `count` (c ≡ index mod count) and their offsets (floats) into
+// the part's values.
+struct PartPlan {
+  std::vector<std::size_t> cols;
+  std::vector<std::size_t> offset;  // cols.size() + 1
+};
+
+PartPlan plan_part(const models::RingTables& t, std::size_t columns, int index, int count) {
+  PartPlan p;
+  p.offset.push_back(0);
+  for (std::size_t c = static_cast<std::size_t>(index); c < columns;
+       c += static_cast<std::size_t>(count)) {
+    p.cols.push_back(c);
+    p.offset.push_back(p.offset.back() + column_of(t, c).npsi * models::kFaceQuantities);
+  }
+  return p;
+}
+
+}  // namespace
+
+std::size_t ring_table_columns(const RingTableGrid& grid) {
+  return 2 * static_cast<std::size_t>(grid.film_nodes) *
+         (static_cast<std::size_t>(grid.gas_intervals) + 1) *
+         (2 * static_cast<std::size_t>(grid.squeeze_intervals) + 1);
+}
+
+std::string ring_table_grid_text(const RingTableGrid& g) {
+  const auto f = [](const char* k, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%s=%.17g", k, v);
+    return std::string(buf);
+  };
+  return f("film_log_min", g.film_log_min) + " " + f("film_log_max", g.film_log_max) + " " +
+         f("film_nodes", g.film_nodes) + " " + f("supply_nodes", g.supply_nodes) + " " +
+         f("gas_intervals", g.gas_intervals) + " " + f("squeeze_intervals", g.squeeze_intervals) +
+         " " + f("asperity_nodes", g.asperity_nodes) + " " +
+         f("temperature_min_K", g.temperature_min_K) + " " +
+         f("temperature_max_K", g.temperature_max_K) + " " +
+         f("temperature_step_K", g.temperature_step_K);
+}
+
+models::RingTables ring_table_layout(const RingTableGrid& grid) {
+  check_grid(grid);
   models::RingTables t;
-  t.sigma_m = sigma;
-  t.width_m = b;
-  t.curvature_per_m = alpha;
-  t.below_ring_factor = factor;
-  t.boundary_friction = cfg.bore.boundary_friction;
-  t.regime_share = base.regime_share;
   for (auto* f : {&t.upstroke, &t.downstroke}) {
     f->film = models::uniform_nodes(grid.film_log_min, grid.film_log_max, grid.film_nodes);
     f->gas = models::cubic_nodes(grid.gas_intervals);
@@ -172,112 +222,28 @@ models::RingTables generate_ring_tables(
   t.downstroke.supply = {1.0};  // the cycle solve floods every downstroke
   const std::size_t nx = t.upstroke.film.size(), ng = t.upstroke.gas.size(),
                     ns = t.upstroke.squeeze.size(), nr = t.upstroke.supply.size();
-  const std::size_t n_up = nx * nr * ng * ns, n_down = nx * ng * ns;
-  t.upstroke.values.assign(n_up * models::kFaceQuantities, 0.0F);
-  t.downstroke.values.assign(n_down * models::kFaceQuantities, 0.0F);
-
-  t.upstroke.inlet.assign(nx * ng * ns, 0.0);
-  t.downstroke.inlet.assign(nx * ng * ns, 0.0);
-  t.upstroke.detach.assign(nx * ng * ns, 0.0);
-  t.downstroke.detach.assign(nx * ng * ns, 0.0);
-  const std::size_t total = n_up + n_down;
-  const std::size_t columns = 2 * nx * ng * ns;  // (face, X, G, Ŝ): one flooded solve + ψ nodes
-  std::atomic<std::size_t> done{0}, warnings{0}, failures{0};
-  std::mutex progress_mutex;
-  const std::size_t report_every = std::max<std::size_t>(total / 200, 1);
-
-  auto solve_range = [&](const tbb::blocked_range<std::size_t>& range) {
-    auto solver = std::make_unique<models::RingSectionSolver>();
-    auto out = std::make_unique<models::SectionResult>();
-    models::SectionInputs in = base;
-    std::size_t local_warn = 0, local_fail = 0, local_done = 0;
-    for (std::size_t col = range.begin(); col != range.end(); ++col) {
-      const bool up = col < nx * ng * ns;
-      std::size_t rem = up ? col : col - nx * ng * ns;
-      const std::size_t is = rem % ns;
-      rem /= ns;
-      const std::size_t ig = rem % ng;
-      const std::size_t ix = rem / ng;
-      models::RingTables::Face& face = up ? t.upstroke : t.downstroke;
-      const std::size_t npsi = face.supply.size();
-      const double h = sigma * (1.0 + std::exp(face.film[ix]));
-      // Source shares: gas G, squeeze Ŝ(1 − G), sliding (1 − G)(1 − |Ŝ|).
-      double g_share = face.gas[ig];
-      double c_share = face.squeeze[is] * (1.0 - g_share);
-      double u_share = (1.0 - g_share) * (1.0 - std::abs(face.squeeze[is]));
-      if (u_share < kMinSlidingShare) {
-        const double scale = (1.0 - kMinSlidingShare) / (g_share + std::abs(c_share));
-        g_share *= scale;
-        c_share *= scale;
-        u_share = kMinSlidingShare;
-      }
-      const double n_src = kRefLoad_N_per_m;
-      const double mu = kRefViscosity_Pa_s;
-      const double ah = alpha * h;
-      const double speed = u_share * n_src * ah / mu;                 // a = μU/(αh)
-      const double hdot = c_share * n_src * ah * std::sqrt(ah) / mu;  // c = μḣ/(αh)^{3/2}
-      const double p_top = g_share * n_src / b;                       // g = p_top·b
-      in.ring_velocity_m_per_s = up ? -speed : speed;
-      in.viscosity_Pa_s = mu;
-      in.pressure_top_Pa = p_top;
-      in.pressure_bottom_Pa = factor * p_top;
-      in.squeeze = models::SqueezeMode::kExplicit;
-      in.squeeze_rate_m_per_s = hdot;
-      double q_fl = 0.0, psi_det = 0.0;
-      // η from 1 (flooded, solved first: it gives q_fl, then ψ_det) down to 0.
-      for (std::size_t k = npsi; k-- > 0;) {
-        const double eta = std::max(face.supply[k], kMinAttachedEta);
-        const double psi = psi_det + eta * (1.0 - psi_det);
-        const bool flooded = !up || k + 1 == npsi || !(q_fl > 0.0);
-        in.supplied_film_m = flooded ? 0.0 : std::max(psi * q_fl / speed, 1e-12);
-        const std::size_t node = ((ix * npsi + k) * ng + ig) * ns + is;
-        float* v = face.values.data() + node * models::kFaceQuantities;
-        if (flooded && k + 1 < npsi) {  // the flooded film needs no oil: every ψ is flooded
-          const float* f =
-              face.values.data() + (node + (npsi - 1 - k) * ng * ns) * models::kFaceQuantities;
-          std::copy(f, f + models::kFaceQuantities, v);
-          continue;
-        }
-        const models::SectionStatus st = solver->solve_film(in, h, *out);
-        if (st != models::SectionStatus::kConverged) ++local_warn;
-        if (k + 1 == npsi) {
-          q_fl = out->inlet_flux_m2_per_s;
-          const std::size_t column = (ix * ng + ig) * ns + is;
-          face.inlet[column] = mu * q_fl / (n_src * h);
-          if (up && q_fl > 0.0 && npsi > 1) {
-            psi_det = std::clamp(min_inlet_flux(*solver, in, h) / q_fl, 0.0, 1.0 - 1e-6);
-          }
-          face.detach[column] = psi_det;
-        }
-        v[models::kLoad] = static_cast<float>(out->load_hydro_N_per_m / n_src);
-        v[models::kFriction] = static_cast<float>(out->friction_viscous_N_per_m / n_src);
-        v[models::kAttach] = static_cast<float>(out->x1_over_b);
-        v[models::kFilmLeft] = static_cast<float>(out->film_left_m * u_share / h);  // ·a/(N·h)
-        for (int q = 0; q < models::kFaceQuantities; ++q) {
-          if (!std::isfinite(v[q])) ++local_fail;
-        }
-      }
-      local_done += npsi;
-    }
-    warnings += local_warn;
-    failures += local_fail;
-    const std::size_t before = done.fetch_add(local_done);
-    if (progress && (before + local_done) / report_every != before / report_every) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress({done.load(), total});
-    }
-  };
-  const tbb::blocked_range<std::size_t> all(0, columns, 16);
-  if (threads > 0) {
-    tbb::task_arena arena(threads);
-    arena.execute([&] { tbb::parallel_for(all, solve_range); });
-  } else {
-    tbb::parallel_for(all, solve_range);
+  t.upstroke.values.assign(nx * nr * ng * ns * models::kFaceQuantities, 0.0F);
+  t.downstroke.values.assign(nx * ng * ns * models::kFaceQuantities, 0.0F);
+  for (auto* f : {&t.upstroke, &t.downstroke}) {
+    f->inlet.assign(nx * ng * ns, 0.0);
+    f->detach.assign(nx * ng * ns, 0.0);
   }
-  if (failures.load() > 0) {
-    throw std::runtime_error("ring tables: " + std::to_string(failures.load()) +
-                             " non-finite values from section solves");
-  }
+  return t;
+}
+
+void ring_table_constants(const models::EngineConfig& cfg, const RingTableGrid& grid,
+                          models::RingTables& t) {
+  check_config(cfg);
+  check_grid(grid);
+  models::gt_tables_init();
+  const models::SectionInputs base = section_inputs(cfg);
+  const double sigma = cfg.bore.sigma_m;
+  t.sigma_m = sigma;
+  t.width_m = cfg.ring.axial_width_m;
+  t.curvature_per_m = curvature_per_m(cfg);
+  t.below_ring_factor = cfg.operating.below_ring_factor;
+  t.boundary_friction = cfg.bore.boundary_friction;
+  t.regime_share = base.regime_share;
 
   // Asperity load (eq. 14 with the section's quadrature), ln F_a on λ = (j + 1)/32.
   {
@@ -324,9 +290,196 @@ models::RingTables generate_ring_tables(
     t.viscosity_ln_Pa_s[k] = std::log(mu);
     t.evaporation_ln_m_per_s[k] = std::log(std::max(rate, 1e-300));
   }
+}
+
+RingTablePart generate_ring_table_part(
+    const models::EngineConfig& cfg, const RingTableGrid& grid, int index, int count,
+    const std::function<void(const RingTableProgress&)>& progress, int threads,
+    RingTableReport* report) {
+  check_config(cfg);
+  if (count < 1 || index < 0 || index >= count) {
+    throw std::invalid_argument("ring tables: part " + std::to_string(index) + " of " +
+                                std::to_string(count) + " (accepted: 0 <= index < count)");
+  }
+  const models::RingTables t = ring_table_layout(grid);  // checks the grid
+  const auto t_start = std::chrono::steady_clock::now();
+  models::gt_tables_init();
+  const models::SectionInputs base = section_inputs(cfg);
+  const double sigma = cfg.bore.sigma_m;
+  const double b = cfg.ring.axial_width_m;
+  const double alpha = curvature_per_m(cfg);
+  const double factor = cfg.operating.below_ring_factor;
+
+  RingTablePart part;
+  part.index = index;
+  part.count = count;
+  part.columns = ring_table_columns(grid);
+  const PartPlan plan = plan_part(t, part.columns, index, count);
+  part.values.assign(plan.offset.back(), 0.0F);
+  part.inlet.assign(plan.cols.size(), 0.0);
+  part.detach.assign(plan.cols.size(), 0.0);
+  const std::size_t total = plan.offset.back() / models::kFaceQuantities;
+  std::atomic<std::size_t> done{0}, warnings{0}, failures{0};
+  std::mutex progress_mutex;
+  const std::size_t report_every = std::max<std::size_t>(total / 200, 1);
+
+  auto solve_range = [&](const tbb::blocked_range<std::size_t>& range) {
+    auto solver = std::make_unique<models::RingSectionSolver>();
+    auto out = std::make_unique<models::SectionResult>();
+    models::SectionInputs in = base;
+    std::size_t local_warn = 0, local_fail = 0, local_done = 0;
+    for (std::size_t k_col = range.begin(); k_col != range.end(); ++k_col) {
+      const Column cl = column_of(t, plan.cols[k_col]);
+      const bool up = cl.up;
+      const models::RingTables::Face& face = up ? t.upstroke : t.downstroke;
+      const std::size_t npsi = cl.npsi;
+      float* col_values = part.values.data() + plan.offset[k_col];
+      const double h = sigma * (1.0 + std::exp(face.film[cl.ix]));
+      // Source shares: gas G, squeeze Ŝ(1 − G), sliding (1 − G)(1 − |Ŝ|).
+      double g_share = face.gas[cl.ig];
+      double c_share = face.squeeze[cl.is] * (1.0 - g_share);
+      double u_share = (1.0 - g_share) * (1.0 - std::abs(face.squeeze[cl.is]));
+      if (u_share < kMinSlidingShare) {
+        const double scale = (1.0 - kMinSlidingShare) / (g_share + std::abs(c_share));
+        g_share *= scale;
+        c_share *= scale;
+        u_share = kMinSlidingShare;
+      }
+      const double n_src = kRefLoad_N_per_m;
+      const double mu = kRefViscosity_Pa_s;
+      const double ah = alpha * h;
+      const double speed = u_share * n_src * ah / mu;                 // a = μU/(αh)
+      const double hdot = c_share * n_src * ah * std::sqrt(ah) / mu;  // c = μḣ/(αh)^{3/2}
+      const double p_top = g_share * n_src / b;                       // g = p_top·b
+      in.ring_velocity_m_per_s = up ? -speed : speed;
+      in.viscosity_Pa_s = mu;
+      in.pressure_top_Pa = p_top;
+      in.pressure_bottom_Pa = factor * p_top;
+      in.squeeze = models::SqueezeMode::kExplicit;
+      in.squeeze_rate_m_per_s = hdot;
+      double q_fl = 0.0, psi_det = 0.0;
+      // η from 1 (flooded, solved first: it gives q_fl, then ψ_det) down to 0.
+      for (std::size_t k = npsi; k-- > 0;) {
+        const double eta = std::max(face.supply[k], kMinAttachedEta);
+        const double psi = psi_det + eta * (1.0 - psi_det);
+        const bool flooded = !up || k + 1 == npsi || !(q_fl > 0.0);
+        in.supplied_film_m = flooded ? 0.0 : std::max(psi * q_fl / speed, 1e-12);
+        float* v = col_values + k * models::kFaceQuantities;
+        if (flooded && k + 1 < npsi) {  // the flooded film needs no oil: every ψ is flooded
+          const float* f = col_values + (npsi - 1) * models::kFaceQuantities;
+          std::copy(f, f + models::kFaceQuantities, v);
+          continue;
+        }
+        const models::SectionStatus st = solver->solve_film(in, h, *out);
+        if (st != models::SectionStatus::kConverged) ++local_warn;
+        if (k + 1 == npsi) {
+          q_fl = out->inlet_flux_m2_per_s;
+          part.inlet[k_col] = mu * q_fl / (n_src * h);
+          if (up && q_fl > 0.0 && npsi > 1) {
+            psi_det = std::clamp(min_inlet_flux(*solver, in, h) / q_fl, 0.0, 1.0 - 1e-6);
+          }
+          part.detach[k_col] = psi_det;
+        }
+        v[models::kLoad] = static_cast<float>(out->load_hydro_N_per_m / n_src);
+        v[models::kFriction] = static_cast<float>(out->friction_viscous_N_per_m / n_src);
+        v[models::kAttach] = static_cast<float>(out->x1_over_b);
+        v[models::kFilmLeft] = static_cast<float>(out->film_left_m * u_share / h);  // ·a/(N·h)
+        for (int q = 0; q < models::kFaceQuantities; ++q) {
+          if (!std::isfinite(v[q])) ++local_fail;
+        }
+      }
+      local_done += npsi;
+    }
+    warnings += local_warn;
+    failures += local_fail;
+    const std::size_t before = done.fetch_add(local_done);
+    if (progress && (before + local_done) / report_every != before / report_every) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress({done.load(), total});
+    }
+  };
+  const tbb::blocked_range<std::size_t> all(0, plan.cols.size(), 16);
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] { tbb::parallel_for(all, solve_range); });
+  } else {
+    tbb::parallel_for(all, solve_range);
+  }
+  if (failures.load() > 0) {
+    throw std::runtime_error("ring tables: " + std::to_string(failures.load()) +
+                             " non-finite values from section solves");
+  }
+  part.solves = total;
+  part.warnings = warnings.load();
   if (report != nullptr) {
     report->solves = total;
-    report->warnings = warnings.load();
+    report->warnings = part.warnings;
+    report->wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  }
+  return part;
+}
+
+void assemble_ring_tables(std::span<const RingTablePart> parts, models::RingTables& t) {
+  const auto bad = [](const std::string& what) {
+    throw std::invalid_argument("assemble_ring_tables: " + what);
+  };
+  if (parts.empty()) bad("no parts");
+  const std::size_t nx = t.upstroke.film.size(), ng = t.upstroke.gas.size(),
+                    ns = t.upstroke.squeeze.size();
+  const std::size_t columns = 2 * nx * ng * ns;
+  const int count = parts.front().count;
+  std::vector<int> seen(static_cast<std::size_t>(std::max(count, 1)), 0);
+  for (const RingTablePart& p : parts) {
+    const std::string name = "part " + std::to_string(p.index) + " of " + std::to_string(p.count);
+    if (p.count != count) {
+      bad(name + ": parts of " + std::to_string(count) + " and of " + std::to_string(p.count) +
+          " mixed");
+    }
+    if (p.index < 0 || p.index >= count) bad(name + ": index outside [0, count)");
+    if (p.columns != columns) {
+      bad(name + ": made for " + std::to_string(p.columns) + " columns, the tables have " +
+          std::to_string(columns) + " (another grid)");
+    }
+    if (++seen[static_cast<std::size_t>(p.index)] > 1) bad(name + ": given twice");
+    const PartPlan plan = plan_part(t, columns, p.index, count);
+    if (p.values.size() != plan.offset.back() || p.inlet.size() != plan.cols.size() ||
+        p.detach.size() != plan.cols.size()) {
+      bad(name + ": " + std::to_string(p.values.size()) + " values and " +
+          std::to_string(p.inlet.size()) + " columns, expected " +
+          std::to_string(plan.offset.back()) + " and " + std::to_string(plan.cols.size()));
+    }
+    for (std::size_t k = 0; k < plan.cols.size(); ++k) {
+      const Column cl = column_of(t, plan.cols[k]);
+      models::RingTables::Face& face = cl.up ? t.upstroke : t.downstroke;
+      const std::size_t column = (cl.ix * ng + cl.ig) * ns + cl.is;
+      face.inlet[column] = p.inlet[k];
+      face.detach[column] = p.detach[k];
+      for (std::size_t e = 0; e < cl.npsi; ++e) {
+        const std::size_t node = ((cl.ix * cl.npsi + e) * ng + cl.ig) * ns + cl.is;
+        std::copy_n(p.values.data() + plan.offset[k] + e * models::kFaceQuantities,
+                    models::kFaceQuantities, face.values.data() + node * models::kFaceQuantities);
+      }
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    if (seen[static_cast<std::size_t>(i)] == 0) {
+      bad("part " + std::to_string(i) + " of " + std::to_string(count) + " missing");
+    }
+  }
+}
+
+models::RingTables generate_ring_tables(
+    const models::EngineConfig& cfg, const RingTableGrid& grid,
+    const std::function<void(const RingTableProgress&)>& progress, int threads,
+    RingTableReport* report) {
+  check_config(cfg);
+  const auto t_start = std::chrono::steady_clock::now();
+  models::RingTables t = ring_table_layout(grid);
+  RingTablePart part = generate_ring_table_part(cfg, grid, 0, 1, progress, threads, report);
+  assemble_ring_tables(std::span<const RingTablePart>(&part, 1), t);
+  ring_table_constants(cfg, grid, t);
+  if (report != nullptr) {
     report->wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   }

@@ -166,6 +166,10 @@ bool classify(hid_t t, ElementType& out) {
     out = ElementType::kFloat64;
     return true;
   }
+  if (cls == H5T_FLOAT && size == 4) {
+    out = ElementType::kFloat32;
+    return true;
+  }
   if (cls == H5T_INTEGER) {
     const H5T_sign_t sign = H5Tget_sign(t);
     if (size == 4 && sign == H5T_SGN_2) {
@@ -342,6 +346,15 @@ struct ArtefactBuilder {
       return nullptr;
     };
     const std::string* schema_name = find("schema");
+    if (schema_name != nullptr && *schema_name == "ringguard.tables_shard") {
+      const std::string* i = find("shard_index");
+      const std::string* n = find("shard_count");
+      return fail(ArtefactError::kNotAnArtefact,
+                  "a ring-table shard (" + (i != nullptr ? *i : std::string("?")) + "/" +
+                      (n != nullptr ? *n : std::string("?")) +
+                      " of `ringguard tables --shard`), not an artefact: merge all shards with "
+                      "`ringguard tables merge` and load the merged file");
+    }
     if (schema_name == nullptr || *schema_name != schema.name) {
       return fail(
           ArtefactError::kNotAnArtefact,
@@ -482,6 +495,12 @@ struct ArtefactBuilder {
             st = H5Dread(set.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
           break;
         }
+        case ElementType::kFloat32: {
+          auto& v = a->f32_.emplace_back(n);
+          if (n > 0)
+            st = H5Dread(set.get(), H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+          break;
+        }
       }
       if (st < 0) {
         return fail(ArtefactError::kTruncated,
@@ -498,7 +517,7 @@ struct ArtefactBuilder {
     }
     // The spans, now that every block is in place (blocks were moved, never copied, so
     // binding after the loop is only for clarity).
-    std::size_t kf = 0, ki = 0, ku = 0;
+    std::size_t kf = 0, ki = 0, ku = 0, ks = 0;
     for (auto& nd : a->named_) {
       switch (nd.values.type) {
         case ElementType::kFloat64:
@@ -509,6 +528,9 @@ struct ArtefactBuilder {
           break;
         case ElementType::kUInt8:
           nd.values.u8 = a->u8_[ku++];
+          break;
+        case ElementType::kFloat32:
+          nd.values.f32 = a->f32_[ks++];
           break;
       }
     }
@@ -690,6 +712,113 @@ struct ArtefactBuilder {
       return fail(ArtefactError::kInvalidModel,
                   "/sapphire: the reduced model fails models::validate (CSR row starts, "
                   "temperature-ratio base >= surface limit, or another cross-field rule)");
+    }
+    auto& d = a->drive_;
+    d.zones_around = i32("/sapphire/drive/zones_around");
+    d.zones_axial = i32("/sapphire/drive/zones_axial");
+    d.theta_start_rad = f64("/sapphire/drive/theta_start_rad");
+    d.z_min_m = f64("/sapphire/drive/z_min_m");
+    d.z_max_m = f64("/sapphire/drive/z_max_m");
+    d.mesh_z_offset_m = f64("/sapphire/drive/mesh_z_offset_m");
+    d.pattern_input = i32("/sapphire/drive/pattern_input") != 0;
+    d.pattern_design_W_per_m2 = f64("/sapphire/drive/pattern_design_W_per_m2");
+    d.friction_to_bore_fraction = f64("/sapphire/drive/friction_to_bore_fraction");
+    if (d.input_count() != v.zone_count || !(d.z_max_m > d.z_min_m)) {
+      return fail(ArtefactError::kInvalidModel,
+                  "/sapphire/drive: " + std::to_string(d.zones_around) + " x " +
+                      std::to_string(d.zones_axial) +
+                      (d.pattern_input ? " zones + pattern" : " zones") + " over mesh z [" +
+                      short_num(d.z_min_m) + ", " + short_num(d.z_max_m) +
+                      "] m do not give the reduced model's " + std::to_string(v.zone_count) +
+                      " inputs (or z_max <= z_min)");
+    }
+    return bind_ring();
+  }
+
+  // /ring and /ring/estimator: the views, then a RingEstimatorModel on them as the check.
+  Failure bind_ring() {
+    auto& t = a->ring_;
+    const auto axis = [this](const std::string& p, bool uniform, const char* name) {
+      return models::AxisView{get(p).f64, uniform, name, "1"};
+    };
+    for (const bool up : {true, false}) {
+      const std::string g = up ? "/ring/upstroke" : "/ring/downstroke";
+      const auto flags = get(g + "/axis_uniform").u8;
+      models::FaceTableView& f = up ? t.upstroke : t.downstroke;
+      // The names models::RingTables::view() gives its axes.
+      f.film = axis(g + "/film_axis", flags[0] != 0, "ln(h/sigma-1)");
+      f.supply = axis(g + "/supply_axis", flags[1] != 0, "(psi-psi_det)/(1-psi_det)");
+      f.gas = axis(g + "/gas_axis", flags[2] != 0, "g/N");
+      f.squeeze = axis(g + "/squeeze_axis", flags[3] != 0, "c/(a+|c|)");
+      f.values = get(g + "/values").f32;
+      f.flooded_inlet = get(g + "/flooded_inlet").f64;
+      f.detach_psi = get(g + "/detach_psi").f64;
+      const models::AxisView* axes[] = {&f.film, &f.supply, &f.gas, &f.squeeze};
+      const char* names[] = {"film", "supply", "gas", "squeeze"};
+      for (int k = 0; k < 4; ++k) {
+        if (!axes[k]->uniform) continue;
+        // A uniform axis is looked up by division: its nodes must be equally spaced.
+        const auto& x = axes[k]->nodes;
+        const std::string what = g + "/axis_uniform: the " + names[k] + " axis is flagged uniform";
+        if (x.size() < 2) return fail(ArtefactError::kInvalidModel, what + " with < 2 nodes");
+        const double step = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
+        for (std::size_t i = 1; i < x.size(); ++i) {
+          if (std::abs(x[i] - (x.front() + step * static_cast<double>(i))) > 1e-9 * step) {
+            return fail(ArtefactError::kInvalidModel,
+                        what + " but its nodes are not equally spaced (node " + std::to_string(i) +
+                            " = " + short_num(x[i]) + ")");
+          }
+        }
+      }
+    }
+    const auto table = [this](const char* x0, const char* dx, const char* values, const char* xu,
+                              const char* yu) {
+      return models::UniformTableView{f64(x0), f64(dx), get(values).f64, true, xu, yu};
+    };
+    t.asperity = table("/ring/asperity_lambda0", "/ring/asperity_dlambda",
+                       "/ring/asperity_ln_N_per_m", "1", "N/m");
+    t.viscosity = table("/ring/viscosity_T0_K", "/ring/viscosity_dT_K", "/ring/viscosity_ln_Pa_s",
+                        "K", "Pa s");
+    t.evaporation = table("/ring/evaporation_T0_K", "/ring/evaporation_dT_K",
+                          "/ring/evaporation_ln_m_per_s", "K", "m/s");
+    t.sigma_m = f64("/ring/sigma_m");
+    t.width_m = f64("/ring/width_m");
+    t.curvature_per_m = f64("/ring/curvature_per_m");
+    t.below_ring_factor = f64("/ring/below_ring_factor");
+    t.boundary_friction = f64("/ring/boundary_friction");
+    t.regime_share = f64("/ring/regime_share");
+
+    const auto& e = a->engine_;
+    auto& d = a->estimator_;
+    auto& g = d.geometry;
+    g.nodes = e.ring_nodes;
+    g.crank = e.crank();
+    g.top_ring_tdc_z_m = e.top_ring_tdc_z_m;
+    g.ring_width_m = e.ring_axial_width_m;
+    g.elastic_pressure_Pa = f64("/ring/estimator/elastic_pressure_Pa");
+    g.ambient_pressure_Pa = f64("/ring/estimator/ambient_pressure_Pa");
+    g.bore_axial_nodes = static_cast<int>(e.bore_z_m.size());
+    g.bore_z_top_m = f64("/ring/estimator/bore_z_top_m");
+    g.bore_z_bottom_m = f64("/ring/estimator/bore_z_bottom_m");
+    g.bore_m = e.bore_m;
+    g.ring_wear = {f64("/ring/estimator/ring_wear_coefficient"),
+                   f64("/ring/estimator/ring_hardness_Pa")};
+    g.bore_wear = {f64("/ring/estimator/bore_wear_coefficient"),
+                   f64("/ring/estimator/bore_hardness_Pa")};
+    d.compliance_m_per_N_per_m = get("/ring/estimator/compliance_m_per_N_per_m").f64;
+    d.dry_fit_clearance_m = get("/ring/estimator/dry_fit_clearance_m").f64;
+    if (const models::DatasetValues* dist = a->dataset("/ring/estimator/distortion_m")) {
+      d.distortion_m = dist->f64;
+    }
+    if (!(g.bore_z_bottom_m > g.bore_z_top_m)) {
+      return fail(ArtefactError::kInvalidModel,
+                  "/ring/estimator: bore_z_bottom_m " + short_num(g.bore_z_bottom_m) +
+                      " m <= bore_z_top_m " + short_num(g.bore_z_top_m) + " m");
+    }
+    const models::RingEstimatorModel check(t, d);
+    if (!check.ok()) {
+      return fail(ArtefactError::kInvalidModel,
+                  "/ring: the reduced estimator refuses the tables or ring data: " + check.error());
     }
     return {};
   }
@@ -879,10 +1008,47 @@ std::string artefact_summary_text(const Artefact& a) {
                               short_num(s.limits.wall_dT_limit_K) + " K, heating " +
                               short_num(s.limits.heating_rate_limit_K_per_s) +
                               " K/s, safety factor " + short_num(s.limits.safety_factor));
+  const auto& r = a.ring_tables();
+  const auto face = [](const models::FaceTableView& f) {
+    return "X " + std::to_string(f.film.nodes.size()) + " [" + short_num(f.film.nodes.front()) +
+           ", " + short_num(f.film.nodes.back()) + "] x eta " +
+           std::to_string(f.supply.nodes.size()) + " x G " + std::to_string(f.gas.nodes.size()) +
+           " x S " + std::to_string(f.squeeze.nodes.size()) + " (" +
+           std::to_string(f.values.size() * sizeof(float)) + " bytes)";
+  };
+  line("ring upstroke", face(r.upstroke));
+  line("ring downstroke", face(r.downstroke));
+  line("ring 1-D tables",
+       "asperity " + std::to_string(r.asperity.values.size()) + " points from lambda " +
+           short_num(r.asperity.x0) + " step " + short_num(r.asperity.dx) + "; viscosity " +
+           std::to_string(r.viscosity.values.size()) + " and evaporation " +
+           std::to_string(r.evaporation.values.size()) + " points from " +
+           short_num(r.viscosity.x0) + " K step " + short_num(r.viscosity.dx) + " K");
+  line("ring constants",
+       "sigma " + short_num(r.sigma_m * 1e6) + " um, width " + short_num(r.width_m * 1e3) +
+           " mm, curvature " + short_num(r.curvature_per_m) + " 1/m, below-ring factor " +
+           short_num(r.below_ring_factor) + ", mu_b " + short_num(r.boundary_friction));
+  const auto& est = a.ring_estimator_data();
+  line("ring estimator", std::to_string(est.geometry.nodes) + " nodes, compliance " +
+                             std::to_string(est.geometry.nodes) + " x " +
+                             std::to_string(est.geometry.nodes) + ", elastic pressure " +
+                             short_num(est.geometry.elastic_pressure_Pa) + " Pa, " +
+                             (est.distortion_m.empty() ? "round bore" : "distorted bore"));
+  const auto& dr = a.sapphire_drive();
+  line("sapphire drive",
+       std::to_string(dr.zones_around) + " x " + std::to_string(dr.zones_axial) +
+           " heat zones over mesh z " + short_num(dr.z_min_m * 1e3) + " .. " +
+           short_num(dr.z_max_m * 1e3) + " mm (deck z - " + short_num(dr.mesh_z_offset_m * 1e3) +
+           " mm)" +
+           (dr.pattern_input
+                ? ", gas pattern input at " + short_num(dr.pattern_design_W_per_m2) + " W/m^2"
+                : std::string()) +
+           ", friction to bore " + short_num(dr.friction_to_bore_fraction));
   t += "  datasets (" + std::to_string(a.datasets().size()) + "):\n";
   for (const auto& nd : a.datasets()) {
     t += "    " + nd.path + "  " + models::to_string(nd.values.type) + " " +
          models::format_dims(nd.values.dims) + "  [" + nd.values.units + "]  " +
+         std::to_string(nd.values.count() * models::element_size(nd.values.type)) + " B  " +
          models::checksum_hex(a.dataset_checksum(nd.path)) + "\n";
   }
   for (const auto& p : i.ignored_datasets)
@@ -932,6 +1098,33 @@ std::string artefact_summary_json(const Artefact& a) {
          ", \"camera_period_steps\": " + std::to_string(a.sapphire_camera_period_steps()) +
          ", \"stress_point_count\": " + std::to_string(s.stress_point_count) + ", \"step_s\": " +
          num(s.step_s) + ", \"reference_temp_K\": " + num(s.reference_temp_K) + "}");
+  const auto& r = a.ring_tables();
+  const auto face = [](const models::FaceTableView& f) {
+    return "{\"film_nodes\": " + std::to_string(f.film.nodes.size()) + ", \"film_range\": [" +
+           num(f.film.nodes.front()) + ", " + num(f.film.nodes.back()) +
+           "], \"supply_nodes\": " + std::to_string(f.supply.nodes.size()) +
+           ", \"gas_nodes\": " + std::to_string(f.gas.nodes.size()) +
+           ", \"squeeze_nodes\": " + std::to_string(f.squeeze.nodes.size()) +
+           ", \"values_bytes\": " + std::to_string(f.values.size() * sizeof(float)) + "}";
+  };
+  kv("ring", "{\"upstroke\": " + face(r.upstroke) + ", \"downstroke\": " + face(r.downstroke) +
+                 ", \"asperity_points\": " + std::to_string(r.asperity.values.size()) +
+                 ", \"viscosity_points\": " + std::to_string(r.viscosity.values.size()) +
+                 ", \"evaporation_points\": " + std::to_string(r.evaporation.values.size()) +
+                 ", \"sigma_m\": " + num(r.sigma_m) + ", \"width_m\": " + num(r.width_m) +
+                 ", \"curvature_per_m\": " + num(r.curvature_per_m) + ", \"below_ring_factor\": " +
+                 num(r.below_ring_factor) + ", \"boundary_friction\": " + num(r.boundary_friction) +
+                 ", \"estimator_nodes\": " +
+                 std::to_string(a.ring_estimator_data().geometry.nodes) + ", \"distorted_bore\": " +
+                 (a.ring_estimator_data().distortion_m.empty() ? "false" : "true") + "}");
+  const auto& dr = a.sapphire_drive();
+  kv("sapphire_drive",
+     "{\"zones_around\": " + std::to_string(dr.zones_around) + ", \"zones_axial\": " +
+         std::to_string(dr.zones_axial) + ", \"z_min_m\": " + num(dr.z_min_m) +
+         ", \"z_max_m\": " + num(dr.z_max_m) + ", \"mesh_z_offset_m\": " + num(dr.mesh_z_offset_m) +
+         ", \"pattern_input\": " + (dr.pattern_input ? "true" : "false") +
+         ", \"pattern_design_W_per_m2\": " + num(dr.pattern_design_W_per_m2) +
+         ", \"friction_to_bore_fraction\": " + num(dr.friction_to_bore_fraction) + "}");
   std::string ign = "[";
   for (std::size_t k = 0; k < i.ignored_datasets.size(); ++k) {
     ign += (k > 0 ? ", " : "") + json_escape(i.ignored_datasets[k]);
@@ -946,7 +1139,8 @@ std::string artefact_summary_json(const Artefact& a) {
     }
     ds += std::string(first ? "" : ", ") + "{\"path\": " + json_escape(nd.path) +
           ", \"type\": " + json_escape(models::to_string(nd.values.type)) + ", \"dims\": " + dims +
-          "], \"units\": " + json_escape(nd.values.units) +
+          "], \"units\": " + json_escape(nd.values.units) + ", \"bytes\": " +
+          std::to_string(nd.values.count() * models::element_size(nd.values.type)) +
           ", \"checksum\": " + json_escape(models::checksum_hex(a.dataset_checksum(nd.path))) + "}";
     first = false;
   }

@@ -1,10 +1,11 @@
 // One reduced-estimator step for the optical engine's 91 ring nodes with the bore film state
 // (deposition, supply, lazy evaporation, rate refresh) and wear on the bore grid (issue 6
-// target: median ≤ 10 µs, p99.9 ≤ 25 µs; the sapphire sub-step adds ~1–2 µs). Each benchmark
+// target: median ≤ 10 µs, p99.9 ≤ 25 µs; the composed step with the sapphire sub-step is timed
+// by bench_cylinder_estimator.cpp). Each benchmark
 // iteration is one step at the next crank angle of a 10 kHz loop at 1500 rpm, so the figures
 // cover a whole cycle's mix of strokes and dead centres; the per-step distribution is printed
 // after the run (percentiles of individually timed steps).
-//   build/h-est-rel/tests/bench/ringguard_bench_ring_estimator
+//   build/h-speed/tests/bench/ringguard_bench_ring_estimator (a Release build)
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

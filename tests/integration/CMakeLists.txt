@@ -20,3 +20,11 @@ add_test(NAME cli.thermal
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_thermal.py $<TARGET_FILE:ringguard>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.thermal PROPERTIES LABELS integration)
+add_test(NAME cli.validate
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_validate.py $<TARGET_FILE:ringguard>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.validate PROPERTIES LABELS integration)
+add_test(NAME cli.tables
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_tables.py $<TARGET_FILE:ringguard>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.tables PROPERTIES LABELS integration)

@@ -72,16 +72,27 @@ ringguard_test(NAME test_sapphire_risk LABELS unit
 # The artefact container (issue 6): schema, writer and loader; the test damages files with
 # the HDF5 C API.
 find_package(HDF5 REQUIRED COMPONENTS C)
-ringguard_test(NAME test_artefact LABELS unit
+# One process per binary: the fixture (sapphire model, ring tables on a small grid) is built
+# once, not per test.
+ringguard_test(NAME test_artefact LABELS unit ONE_PROCESS
   SOURCES test_artefact.cpp
   LIBS ringguard::rt ringguard::offline ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
 target_include_directories(test_artefact PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_artefact PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
+# Sharded ring tables and `tables merge` against the unsharded generator and writer.
+ringguard_test(NAME test_artefact_shards LABELS unit ONE_PROCESS
+  SOURCES test_artefact_shards.cpp
+  LIBS ringguard::rt ringguard::offline)
 # Ring tables + reduced estimator (issue 6): tables vs direct section solves, closed-form
 # squeeze, no-allocation; and the estimator's accuracy against the full cycle solve (slow).
-ringguard_test(NAME test_ring_tables LABELS unit
+# One process: the tables are generated once for all its tests (minutes under ASan).
+ringguard_test(NAME test_ring_tables ONE_PROCESS LABELS unit
   SOURCES test_ring_tables.cpp
   LIBS ringguard::offline)
 ringguard_test(NAME test_ring_estimator LABELS slow
   SOURCES test_ring_estimator.cpp
+  LIBS ringguard::offline)
+# The ring estimator with the sapphire thermal sub-step composed in (issue 6, "Speed").
+ringguard_test(NAME test_cylinder_estimator LABELS unit
+  SOURCES test_cylinder_estimator.cpp
   LIBS ringguard::offline)

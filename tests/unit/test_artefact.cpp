@@ -12,7 +12,13 @@
 //  - one test per rejection: each bad file made by damaging a good one (truncating it,
 //    deleting a dataset, rewriting an attribute, writing NaN, swapping axis values,
 //    flipping one byte of a dataset's data in the file, …), checking the error code and
-//    that the message names the thing that is wrong.
+//    that the message names the thing that is wrong; the ring tables' own cases (values
+//    shape, film axis order, NaN in a float32 value, a flipped byte of the values, a false
+//    uniform flag) and a shard file offered as an artefact;
+//  - ring tables (schema 1.1): a models::RingEstimatorModel built on the loaded views steps
+//    bit-identically to one on the in-memory tables and data for a few hundred steps; the
+//    tables are on a small grid (seconds, also under ASan).
+// Sharding and merging: test_artefact_shards.cpp.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -30,9 +36,11 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
+#include "artefact_test_fixture.hpp"
 #include "ringguard/models/artefact_checksum.hpp"
 #include "ringguard/models/artefact_schema.hpp"
 #include "ringguard/models/artefact_views.hpp"
@@ -41,9 +49,12 @@
 #include "ringguard/models/evaporation.hpp"
 #include "ringguard/models/kinematics.hpp"
 #include "ringguard/models/lubricant.hpp"
+#include "ringguard/models/ring_estimator.hpp"
+#include "ringguard/models/ring_tables.hpp"
 #include "ringguard/models/sapphire_risk.hpp"
 #include "ringguard/offline/artefact_writer.hpp"
 #include "ringguard/offline/h5_writer.hpp"
+#include "ringguard/offline/ring_tables.hpp"
 #include "ringguard/offline/thermal_fe.hpp"
 #include "ringguard/offline/thermal_rom.hpp"
 #include "ringguard/rt/artefact.hpp"
@@ -57,69 +68,11 @@ namespace offline = ringguard::offline;
 namespace rt = ringguard::rt;
 using rt::ArtefactError;
 
-constexpr const char* kHash = "cfg-0123456789abcdef";
-
-// ---------------------------------------------------------------------------------------------
-// The inputs: the optical engine's config and a small real sapphire model.
-
-models::EngineConfig engine_config() {
-  models::EngineConfig c;
-  c.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
-  c.ring.tangential_tension_N = 10.0;
-  c.numerics.bore_axial_nodes = 60;
-  return c;
-}
-
-// 8 × 4 × 2 elements (120 nodes), 2 × 2 heat zones, 2 × 1 camera zones, two stress points
-// with an affine stress map, balanced order 8.
-struct SapphireFixture {
-  offline::ThermalRom rom;
-  std::unique_ptr<offline::ThermalRomOnline> online;
-};
-
-SapphireFixture build_sapphire() {
-  const offline::CylinderGeometry g{0.0455, 0.0555, 0.1, 8, 4, 2};
-  offline::ThermalBcs bcs;
-  bcs.inner.convection = {400.0, 333.15};
-  bcs.outer = {15.0, 300.0};
-  bcs.end_z0 = {100.0, 320.0};
-  bcs.end_zL = {100.0, 320.0};
-  const offline::CylinderThermalFe fe(g, offline::sapphire_material(), bcs);
-  offline::ThermalRomOutputs outs = offline::bore_monitoring_outputs(
-      fe, 0.0, 0.0, 1, 1, offline::CameraLayout{2, 1, 0.0, 0.0, 0.0, 0.0, false});
-  const int a0 = fe.node_index(1, 2, 0), b0 = fe.node_index(1, 2, g.n_r);
-  const int a1 = fe.node_index(5, 1, 0), b1 = fe.node_index(5, 1, g.n_r);
-  outs.stress.point_count = 2;
-  outs.stress.temperature_node = {a0, a1};
-  outs.stress.names = {"p0", "p1"};
-  outs.stress.stress_Pa = [=](const Eigen::VectorXd& t) {
-    Eigen::VectorXd s(6);
-    s << 2e6 * (t[b0] - t[a0]), 1e6 * (t[b0] - t[a0]), 1e5 * (t[a0] - 330.0), 2e6 * (t[b1] - t[a1]),
-        5e5 * (t[b1] - t[a1]), 0.0;
-    return s;
-  };
-  offline::ThermalRomOptions opt;
-  opt.reference_temp_K = 340.0;
-  opt.camera_period_steps = 5;
-  opt.film_wall_temp_K = {345.0, 330.0, 338.0, 336.0};  // not the ambients: must round-trip
-  SapphireFixture f;
-  offline::BoreZoneLayout zones;
-  zones.n_theta = 2;
-  zones.n_z = 2;
-  f.rom = offline::build_thermal_rom_with_order(fe, zones, outs, opt, 8);
-  f.online = std::make_unique<offline::ThermalRomOnline>(f.rom);
-  return f;
-}
-
-offline::ArtefactMetadata metadata(const std::string& created = "2025-01-31T12:00:00Z") {
-  offline::ArtefactMetadata m;
-  m.config_hash = kHash;
-  m.solver_settings = "sapphire: order 8, mesh 8x4x2 (test)";
-  m.generator = "test_artefact";
-  m.generator_version = "0.1.0";
-  m.created_utc = created;
-  return m;
-}
+using ringguard::test::engine_config;
+using ringguard::test::kHash;
+using ringguard::test::metadata;
+using ringguard::test::RingFixture;
+using ringguard::test::SapphireFixture;
 
 // ---------------------------------------------------------------------------------------------
 // Files and the damage done to them.
@@ -242,7 +195,8 @@ void recreate(const std::string& file, const std::string& set, hid_t type,
 // Flips the bits of one byte of element k of a contiguous float64 dataset, in the raw file
 // (below HDF5): byte 0 of a little-endian double is the lowest of its mantissa, so the value
 // stays finite and moves by a few ulp — only the checksum can tell.
-void flip_data_byte(const std::string& file, const std::string& set, std::size_t k) {
+void flip_data_byte(const std::string& file, const std::string& set, std::size_t k,
+                    std::size_t element_bytes = 8) {
   haddr_t offset = HADDR_UNDEF;
   {
     Hdf5File f(file);
@@ -252,7 +206,7 @@ void flip_data_byte(const std::string& file, const std::string& set, std::size_t
   }
   if (offset == HADDR_UNDEF) throw std::runtime_error(set + " is not contiguous");
   std::fstream io(file, std::ios::in | std::ios::out | std::ios::binary);
-  const auto pos = static_cast<std::streamoff>(offset + 8 * k);
+  const auto pos = static_cast<std::streamoff>(offset + element_bytes * k);
   io.seekg(pos);
   char byte = 0;
   io.read(&byte, 1);
@@ -288,10 +242,20 @@ void restamp(const std::string& file) {
     models::DatasetValues v;
     v.dims.assign(dims.begin(), dims.end());
     std::vector<double> f64(n);
+    std::vector<float> f32(n);
     std::vector<std::int32_t> i32(n);
-    if (H5Tget_class(t) == H5T_FLOAT) {
+    std::vector<std::uint8_t> u8(n);
+    if (H5Tget_class(t) == H5T_FLOAT && H5Tget_size(t) == 4) {
+      v.type = models::ElementType::kFloat32;
+      H5Dread(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, f32.data());
+      v.f32 = f32;
+    } else if (H5Tget_class(t) == H5T_FLOAT) {
       H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, f64.data());
       v.f64 = f64;
+    } else if (H5Tget_size(t) == 1) {
+      v.type = models::ElementType::kUInt8;
+      H5Dread(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, u8.data());
+      v.u8 = u8;
     } else {
       v.type = models::ElementType::kInt32;
       H5Dread(d, H5T_NATIVE_INT32, H5S_ALL, H5S_ALL, H5P_DEFAULT, i32.data());
@@ -328,15 +292,25 @@ class ArtefactTest : public ::testing::Test {
     fs::remove_all(*dir_);
     fs::create_directories(*dir_);
     config_ = new models::EngineConfig(engine_config());
-    sapphire_ = new SapphireFixture(build_sapphire());
+    sapphire_ = new SapphireFixture(ringguard::test::build_sapphire());
+    ring_ = new RingFixture(ringguard::test::build_ring(*config_));
     good_ = new std::string((*dir_ / "good.h5").string());
-    summary_ = new offline::ArtefactWriteSummary(offline::write_artefact(
-        *good_, *config_, *sapphire_->online, sapphire_->rom.camera_period_steps, metadata()));
+    summary_ = new offline::ArtefactWriteSummary(write(*good_, metadata()));
+  }
+  static offline::ArtefactWriteSummary write(const std::string& path,
+                                             const offline::ArtefactMetadata& meta,
+                                             int camera_period_steps = -1,
+                                             const models::EngineConfig* config = nullptr) {
+    return offline::write_artefact(
+        path, config != nullptr ? *config : *config_, *sapphire_->online,
+        camera_period_steps < 0 ? sapphire_->rom.camera_period_steps : camera_period_steps,
+        sapphire_->drive, ring_->tables, ring_->data, meta);
   }
   static void TearDownTestSuite() {
     fs::remove_all(*dir_);
     delete summary_;
     delete good_;
+    delete ring_;
     delete sapphire_;
     delete config_;
     delete dir_;
@@ -364,12 +338,14 @@ class ArtefactTest : public ::testing::Test {
   static fs::path* dir_;
   static models::EngineConfig* config_;
   static SapphireFixture* sapphire_;
+  static RingFixture* ring_;
   static std::string* good_;
   static offline::ArtefactWriteSummary* summary_;
 };
 fs::path* ArtefactTest::dir_ = nullptr;
 models::EngineConfig* ArtefactTest::config_ = nullptr;
 SapphireFixture* ArtefactTest::sapphire_ = nullptr;
+RingFixture* ArtefactTest::ring_ = nullptr;
 std::string* ArtefactTest::good_ = nullptr;
 offline::ArtefactWriteSummary* ArtefactTest::summary_ = nullptr;
 
@@ -389,7 +365,8 @@ TEST(ArtefactSchema, EveryReferenceResolves) {
   const models::ArtefactSchema& s = models::artefact_schema();
   EXPECT_EQ(s.name, "ringguard.artefact");
   EXPECT_EQ(s.version.major, 1);
-  EXPECT_EQ(s.version.minor, 0);
+  EXPECT_EQ(s.version.minor, 1);
+  EXPECT_EQ(models::required_minor(s), 1);
   for (const auto& d : s.dimensions) {
     if (d.source == models::DimensionSource::kFixed) continue;
     const models::DatasetSpec* src = models::find_dataset(s, d.dataset);
@@ -411,13 +388,17 @@ TEST(ArtefactSchema, EveryReferenceResolves) {
         EXPECT_NE(models::find_dimension(s, e.dimension), nullptr) << ds.path;
       }
     }
-    for (const auto ax : ds.axes) {
+    for (std::size_t k = 0; k < ds.axes.size(); ++k) {
+      const auto ax = ds.axes[k];
       if (ax.empty()) continue;
       const models::DatasetSpec* a = models::find_dataset(s, ax);
       ASSERT_NE(a, nullptr) << ds.path << " axis " << ax;
       EXPECT_TRUE(a->is_axis) << ax;
-      EXPECT_EQ(a->shape[0].dimension, ds.shape[0].dimension) << ds.path << " over " << ax;
+      // Axis k of a table runs along its dimension k.
+      EXPECT_EQ(a->shape[0].dimension, ds.shape[k].dimension) << ds.path << " over " << ax;
     }
+    EXPECT_LE(ds.rank, models::kMaxRank) << ds.path;
+    EXPECT_LE(ds.since_minor, s.version.minor) << ds.path;
     if (!ds.index_into.empty()) {
       EXPECT_NE(models::find_dimension(s, ds.index_into), nullptr) << ds.path;
       EXPECT_EQ(ds.type, models::ElementType::kInt32) << ds.path;
@@ -612,16 +593,14 @@ TEST_F(ArtefactTest, EngineAndLubricantMatchTheirSources) {
 
 TEST_F(ArtefactTest, TwoWritesGiveIdenticalDatasetBytesAndChecksums) {
   const std::string a = (*dir_ / "det_a.h5").string(), b = (*dir_ / "det_b.h5").string();
-  const auto sa =
-      offline::write_artefact(a, *config_, *sapphire_->online, sapphire_->rom.camera_period_steps,
-                              metadata("2025-01-01T00:00:00Z"));
-  const auto sb =
-      offline::write_artefact(b, *config_, *sapphire_->online, sapphire_->rom.camera_period_steps,
-                              metadata(""));  // the time now
+  const auto sa = write(a, metadata("2025-01-01T00:00:00Z"));
+  const auto sb = write(b, metadata(""));  // the time now
   EXPECT_EQ(sa.checksum, sb.checksum) << "the creation time is outside the checksum";
   EXPECT_EQ(sa.checksum, summary_->checksum);
   EXPECT_EQ(sa.dataset_checksums, sb.dataset_checksums);
-  ASSERT_EQ(sa.dataset_checksums.size(), models::artefact_schema().datasets.size());
+  // Every dataset of the schema (the distortion only for a distorted bore).
+  ASSERT_EQ(sa.dataset_checksums.size(),
+            models::artefact_schema().datasets.size() - (ring_->data.distortion_m.empty() ? 1 : 0));
   Hdf5File fa(a), fb(b);
   for (const auto& [path, sum] : sa.dataset_checksums) {
     const hid_t da = H5Dopen2(fa.id(), path.c_str(), H5P_DEFAULT);
@@ -654,14 +633,15 @@ TEST_F(ArtefactTest, WriterRefusesBadInput) {
   const std::string p = (*dir_ / "refused.h5").string();
   offline::ArtefactMetadata m = metadata();
   m.config_hash.clear();
-  EXPECT_THROW((void)offline::write_artefact(p, *config_, *sapphire_->online, 5, m),
-               std::invalid_argument);
-  EXPECT_THROW((void)offline::write_artefact(p, *config_, *sapphire_->online, 0, metadata()),
-               std::invalid_argument);
+  EXPECT_THROW((void)write(p, m, 5), std::invalid_argument);
+  EXPECT_THROW((void)write(p, metadata(), 0), std::invalid_argument);
   models::EngineConfig bad = *config_;
   bad.geometry.bore_m = -1.0;
-  EXPECT_THROW((void)offline::write_artefact(p, bad, *sapphire_->online, 5, metadata()),
-               std::invalid_argument);
+  EXPECT_THROW((void)write(p, metadata(), 5, &bad), std::invalid_argument);
+  // Ring data of another configuration (more nodes) is refused, not written.
+  models::EngineConfig other = *config_;
+  other.numerics.nodes_around = 61;
+  EXPECT_THROW((void)write(p, metadata(), 5, &other), std::invalid_argument);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -714,13 +694,20 @@ TEST_F(ArtefactTest, RejectsMissingDataset) {
 TEST_F(ArtefactTest, RejectsNewerMajorVersion) {
   const std::string p = copy("newer.h5");
   set_root_attribute(p, "schema_version", "2.0");
-  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooNew, {"2.0", "1.0"});
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooNew, {"2.0", "1.1"});
 }
 
 TEST_F(ArtefactTest, RejectsOlderMajorVersion) {
   const std::string p = copy("older.h5");
   set_root_attribute(p, "schema_version", "0.9");
-  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"0.9", "1.0"});
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"0.9", "1.1"});
+}
+
+TEST_F(ArtefactTest, RejectsOlderMinorWithoutTheRingTables) {
+  // A 1.0 file (no /ring): this loader needs 1.1, the minor that added the ring tables.
+  const std::string p = copy("older_minor.h5");
+  set_root_attribute(p, "schema_version", "1.0");
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"1.0", "1.1"});
 }
 
 TEST_F(ArtefactTest, AcceptsNewerMinorAndIgnoresItsExtraDataset) {
@@ -729,9 +716,9 @@ TEST_F(ArtefactTest, AcceptsNewerMinorAndIgnoresItsExtraDataset) {
     Hdf5File f(p);
     const hsize_t n = 3;
     const hid_t space = H5Screate_simple(1, &n, nullptr);
-    const hid_t g = H5Gcreate2(f.id(), "/ring", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const hid_t d = H5Dcreate2(f.id(), "/ring/future_table", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
-                               H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t g = H5Gcreate2(f.id(), "/piston", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    const hid_t d = H5Dcreate2(f.id(), "/piston/future_table", H5T_NATIVE_DOUBLE, space,
+                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     const double v[3] = {1.0, 2.0, 3.0};
     H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v);
     set_string_attribute(d, "units", "1");
@@ -739,15 +726,15 @@ TEST_F(ArtefactTest, AcceptsNewerMinorAndIgnoresItsExtraDataset) {
     H5Gclose(g);
     H5Sclose(space);
     set_string_attribute(f.id(), "schema_version", "1.3");
-    set_string_attribute(f.id(), "ring_tables_note", "added by minor 3");
+    set_string_attribute(f.id(), "piston_tables_note", "added by minor 3");
   }
   restamp(p);  // as a 1.3 writer would have stamped it
   const rt::ArtefactLoadResult r = rt::load_artefact(p, kHash);
   ASSERT_TRUE(r.ok()) << rt::to_string(r.error) << ": " << r.message;
   EXPECT_EQ(r.artefact->info().version.minor, 3);
   ASSERT_EQ(r.artefact->info().ignored_datasets.size(), 1U);
-  EXPECT_EQ(r.artefact->info().ignored_datasets[0], "/ring/future_table");
-  EXPECT_EQ(r.artefact->dataset("/ring/future_table"), nullptr);
+  EXPECT_EQ(r.artefact->info().ignored_datasets[0], "/piston/future_table");
+  EXPECT_EQ(r.artefact->dataset("/piston/future_table"), nullptr);
 }
 
 TEST_F(ArtefactTest, RejectsWrongShape) {
@@ -864,6 +851,225 @@ TEST_F(ArtefactTest, RejectsModelThatFailsItsOwnValidation) {
   const std::string json = rt::load_result_json(r);
   EXPECT_NE(json.find("\"ok\": false"), std::string::npos) << json;
   EXPECT_NE(json.find("\"error\": \"invalid_model\""), std::string::npos) << json;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The ring tables and the estimator's ring data (schema 1.1).
+
+TEST_F(ArtefactTest, RingEstimatorFromLoadedArtefactIsBitIdentical) {
+  const rt::ArtefactLoadResult r = rt::load_artefact(*good_, kHash);
+  ASSERT_TRUE(r.ok()) << rt::to_string(r.error) << ": " << r.message;
+  const rt::Artefact& a = *r.artefact;
+  const models::RingTablesView o = ring_->tables.view();
+  const models::RingTablesView& l = a.ring_tables();
+  const auto same = [](auto x, auto y, const std::string& what) {
+    ASSERT_EQ(x.size(), y.size()) << what;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(static_cast<double>(x[k])),
+                std::bit_cast<std::uint64_t>(static_cast<double>(y[k])))
+          << what << "[" << k << "]";
+    }
+  };
+  for (const auto& [fo, fl, name] : {std::tuple{&o.upstroke, &l.upstroke, "upstroke"},
+                                     std::tuple{&o.downstroke, &l.downstroke, "downstroke"}}) {
+    const std::string n(name);
+    same(fo->film.nodes, fl->film.nodes, n + " film");
+    same(fo->supply.nodes, fl->supply.nodes, n + " supply");
+    same(fo->gas.nodes, fl->gas.nodes, n + " gas");
+    same(fo->squeeze.nodes, fl->squeeze.nodes, n + " squeeze");
+    same(fo->values, fl->values, n + " values");
+    same(fo->flooded_inlet, fl->flooded_inlet, n + " inlet");
+    same(fo->detach_psi, fl->detach_psi, n + " detach");
+    EXPECT_EQ(fo->film.uniform, fl->film.uniform) << n;
+    EXPECT_EQ(fo->supply.uniform, fl->supply.uniform) << n;
+    EXPECT_EQ(fo->gas.uniform, fl->gas.uniform) << n;
+    EXPECT_EQ(fo->squeeze.uniform, fl->squeeze.uniform) << n;
+    EXPECT_STREQ(fo->film.name, fl->film.name) << n;
+  }
+  EXPECT_TRUE(l.upstroke.film.uniform);  // the generator's X axis is uniform, G and Ŝ cubic
+  EXPECT_FALSE(l.upstroke.gas.uniform);
+  same(o.asperity.values, l.asperity.values, "asperity");
+  same(o.viscosity.values, l.viscosity.values, "viscosity");
+  same(o.evaporation.values, l.evaporation.values, "evaporation");
+  for (const auto& [x, y] : {std::pair{o.asperity.x0, l.asperity.x0},
+                             {o.asperity.dx, l.asperity.dx},
+                             {o.viscosity.x0, l.viscosity.x0},
+                             {o.viscosity.dx, l.viscosity.dx},
+                             {o.evaporation.x0, l.evaporation.x0},
+                             {o.evaporation.dx, l.evaporation.dx},
+                             {o.sigma_m, l.sigma_m},
+                             {o.width_m, l.width_m},
+                             {o.curvature_per_m, l.curvature_per_m},
+                             {o.below_ring_factor, l.below_ring_factor},
+                             {o.boundary_friction, l.boundary_friction},
+                             {o.regime_share, l.regime_share}}) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(x), std::bit_cast<std::uint64_t>(y));
+  }
+  const models::RingEstimatorDataView od = ring_->data.view();
+  const models::RingEstimatorDataView& ld = a.ring_estimator_data();
+  same(od.compliance_m_per_N_per_m, ld.compliance_m_per_N_per_m, "compliance");
+  same(od.dry_fit_clearance_m, ld.dry_fit_clearance_m, "dry fit");
+  same(od.distortion_m, ld.distortion_m, "distortion");
+  const auto& go = od.geometry;
+  const auto& gl = ld.geometry;
+  EXPECT_EQ(gl.nodes, go.nodes);
+  EXPECT_EQ(gl.bore_axial_nodes, go.bore_axial_nodes);
+  for (const auto& [x, y] : {std::pair{go.crank.crank_radius_m, gl.crank.crank_radius_m},
+                             {go.crank.conrod_length_m, gl.crank.conrod_length_m},
+                             {go.crank.pin_offset_m, gl.crank.pin_offset_m},
+                             {go.top_ring_tdc_z_m, gl.top_ring_tdc_z_m},
+                             {go.ring_width_m, gl.ring_width_m},
+                             {go.elastic_pressure_Pa, gl.elastic_pressure_Pa},
+                             {go.ambient_pressure_Pa, gl.ambient_pressure_Pa},
+                             {go.bore_z_top_m, gl.bore_z_top_m},
+                             {go.bore_z_bottom_m, gl.bore_z_bottom_m},
+                             {go.bore_m, gl.bore_m},
+                             {go.ring_wear.wear_coefficient, gl.ring_wear.wear_coefficient},
+                             {go.ring_wear.hardness_Pa, gl.ring_wear.hardness_Pa},
+                             {go.bore_wear.wear_coefficient, gl.bore_wear.wear_coefficient},
+                             {go.bore_wear.hardness_Pa, gl.bore_wear.hardness_Pa}}) {
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(x), std::bit_cast<std::uint64_t>(y));
+  }
+  // The drive the writer was given.
+  const models::SapphireDriveView& dr = a.sapphire_drive();
+  EXPECT_EQ(dr.zones_around, 2);
+  EXPECT_EQ(dr.zones_axial, 2);
+  EXPECT_FALSE(dr.pattern_input);
+  EXPECT_EQ(dr.input_count(), a.sapphire().zone_count);
+  EXPECT_EQ(dr.z_max_m, 0.1);
+  EXPECT_EQ(dr.zone_of(0.1, 0.01), 0);
+  EXPECT_EQ(dr.zone_of(0.1 + std::numbers::pi, 0.09), 3);
+  EXPECT_EQ(dr.zone_of(0.1, 0.2), -1);
+
+  // Two estimators, one on the in-memory tables and data, one on the loaded memory, stepped
+  // alike over 2.5 cycles at 1500 rpm with a firing-like pressure: bit-identical outputs.
+  const models::RingEstimatorModel mo(o, od), ml(l, ld);
+  ASSERT_TRUE(mo.ok()) << mo.error();
+  ASSERT_TRUE(ml.ok()) << ml.error();
+  models::RingEstimator eo(mo), el(ml);
+  const int n = gl.nodes, m = gl.bore_axial_nodes;
+  std::vector<double> film_t(static_cast<std::size_t>(n)), bore_t(static_cast<std::size_t>(n * m));
+  for (int i = 0; i < n; ++i) {
+    film_t[static_cast<std::size_t>(i)] = 373.15 + 8.0 * std::cos(2 * std::numbers::pi * i / n);
+    for (int k = 0; k < m; ++k) {
+      bore_t[static_cast<std::size_t>(i * m + k)] = film_t[static_cast<std::size_t>(i)] - 0.2 * k;
+    }
+  }
+  int good_steps = 0;
+  double h_lo = 1.0, h_hi = 0.0;
+  for (int step = 0; step < 400; ++step) {
+    models::RingEstimatorInputs in;
+    in.time_step_s = 5e-4;
+    in.speed_rpm = 1500.0;
+    in.crank_deg = 4.5 * step;
+    const double phase = std::fmod(in.crank_deg, 720.0) - 360.0;
+    in.cylinder_pressure_Pa = 1e5 + 40e5 * std::exp(-phase * phase / (40.0 * 40.0));
+    in.back_pressure_Pa = 1e5 + 0.8 * (in.cylinder_pressure_Pa - 1e5);
+    in.film_temperature_K = film_t;
+    in.bore_temperature_K = bore_t;
+    const models::EstimatorStatus so = eo.step(in), sl = el.step(in);
+    ASSERT_EQ(so, sl) << "step " << step;
+    if (so == models::EstimatorStatus::kOk || so == models::EstimatorStatus::kOutOfTableRange) {
+      ++good_steps;
+    }
+    same(eo.h_min_m(), el.h_min_m(), "h_min step " + std::to_string(step));
+    same(eo.friction_N_per_m(), el.friction_N_per_m(), "friction step " + std::to_string(step));
+    same(eo.film_left_m(), el.film_left_m(), "film left step " + std::to_string(step));
+    same(eo.load_asperity_N_per_m(), el.load_asperity_N_per_m(), "asperity");
+    for (const double h : eo.h_min_m()) {
+      h_lo = std::min(h_lo, h);
+      h_hi = std::max(h_hi, h);
+    }
+  }
+  same(eo.bore_wear_m(), el.bore_wear_m(), "bore wear");
+  same(eo.ring_wear_m(), el.ring_wear_m(), "ring wear");
+  EXPECT_EQ(std::bit_cast<std::uint64_t>(eo.total_friction_power_W()),
+            std::bit_cast<std::uint64_t>(el.total_friction_power_W()));
+  // The run meant something: mostly converged, films that moved over the cycle.
+  std::printf("ring estimator on the artefact: %d of 400 steps converged, h_min %.3g .. %.3g m\n",
+              good_steps, h_lo, h_hi);
+  EXPECT_GT(good_steps, 300);
+  EXPECT_GT(h_lo, 0.0);
+  EXPECT_GT(h_hi, 2.0 * h_lo);
+
+  const std::string text = rt::artefact_summary_text(a);
+  EXPECT_NE(text.find("ring upstroke"), std::string::npos) << text;
+  EXPECT_NE(text.find("/ring/upstroke/values  float32 [8, 4, 4, 5, 4]"), std::string::npos) << text;
+  const std::string json = rt::artefact_summary_json(a);
+  EXPECT_NE(json.find("\"ring\": {\"upstroke\": {\"film_nodes\": 8"), std::string::npos) << json;
+}
+
+TEST_F(ArtefactTest, RejectsRingValuesOfWrongShape) {
+  const std::string p = copy("ring_shape.h5");
+  const std::vector<double> v = read_doubles(p, "/ring/upstroke/values");
+  // One quantity short per node: [8, 4, 4, 5, 3].
+  std::vector<double> shorter(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 4 * 3));
+  recreate(p, "/ring/upstroke/values", H5T_IEEE_F32LE, {8, 4, 4, 5, 3}, shorter);
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kWrongShape,
+                 {"/ring/upstroke/values", "expected shape [8, 4, 4, 5, 4]",
+                  "found [8, 4, 4, 5, 3]", "face_quantities"});
+}
+
+TEST_F(ArtefactTest, RejectsNonMonotonicRingFilmAxis) {
+  const std::string p = copy("ring_axis.h5");
+  std::vector<double> x = read_doubles(p, "/ring/upstroke/film_axis");
+  std::swap(x[2], x[3]);
+  write_doubles(p, "/ring/upstroke/film_axis", x);
+  restamp(p);  // consistent checksums: only the order is wrong
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kNonMonotonic,
+                 {"/ring/upstroke/film_axis", "axis", "index 3"});
+}
+
+TEST_F(ArtefactTest, RejectsNaNInRingValue) {
+  const std::string p = copy("ring_nan.h5");
+  // Flat index 37 of [8, 4, 4, 5, 4] is [0, 0, 1, 4, 1].
+  write_value(p, "/ring/upstroke/values", 37, std::numeric_limits<double>::quiet_NaN());
+  restamp(p);
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kNonFinite,
+                 {"/ring/upstroke/values", "nan", "[0, 0, 1, 4, 1]"});
+}
+
+TEST_F(ArtefactTest, RejectsFlippedByteInRingValues) {
+  const std::string p = copy("ring_flip.h5");
+  const std::vector<double> before = read_doubles(p, "/ring/downstroke/values");
+  std::size_t k = 0;  // a non-zero value: its lowest mantissa byte flips, it stays finite
+  while (k < before.size() && before[k] == 0.0) ++k;
+  ASSERT_LT(k, before.size());
+  flip_data_byte(p, "/ring/downstroke/values", k, 4);
+  const std::vector<double> after = read_doubles(p, "/ring/downstroke/values");
+  ASSERT_NE(before[k], after[k]);
+  ASSERT_TRUE(std::isfinite(after[k]));
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kChecksumMismatch,
+                 {"/ring/downstroke/values", "checksum mismatch"});
+}
+
+TEST_F(ArtefactTest, RejectsFalseUniformAxisFlag) {
+  // The gas axis (cubic nodes) flagged uniform: a lookup by division would pick wrong cells.
+  const std::string p = copy("ring_uniform.h5");
+  write_value(p, "/ring/upstroke/axis_uniform", 2, 1.0);
+  restamp(p);
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kInvalidModel,
+                 {"/ring/upstroke/axis_uniform", "gas", "not equally spaced"});
+}
+
+TEST_F(ArtefactTest, RejectsRingDataTheEstimatorRefuses) {
+  // Tables made for another ring width than the engine's: each value in range and
+  // checksummed, but the estimator's cross-check refuses the pair.
+  const std::string p = copy("ring_width.h5");
+  write_value(p, "/ring/width_m", 0, 1.5 * config_->ring.axial_width_m);
+  restamp(p);
+  const rt::ArtefactLoadResult r = rt::load_artefact(p, kHash);
+  expect_refused(r, ArtefactError::kInvalidModel, {"/ring", "tables.width_m"});
+}
+
+TEST_F(ArtefactTest, RejectsTableShardAsArtefact) {
+  const std::string p = (*dir_ / "shard_1_of_2.h5").string();
+  offline::RingTablePart part;  // an empty part 1 of 2: the file kind is what is refused
+  part.index = 1;
+  part.count = 2;
+  offline::write_table_shard(p, part, ringguard::test::small_grid(), metadata(), {});
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kNotAnArtefact,
+                 {"shard_1_of_2.h5", "ring-table shard", "1/2", "ringguard tables merge"});
 }
 
 }  // namespace

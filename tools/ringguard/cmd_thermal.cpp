@@ -7,8 +7,6 @@
 // The file is written to "<output>.partial" and renamed when complete. Exit codes: 0 done;
 // 2 bad configuration or options (including a configuration without [sapphire] enabled);
 // 3 cannot write the output; 4 a solve failed.
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,6 +16,7 @@
 
 #include "commands.hpp"
 #include "config/engine_config_toml.hpp"
+#include "progress.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/sapphire_model.hpp"
 #include "ringguard/offline/thermal_loads.hpp"
@@ -36,41 +35,6 @@ struct ThermalOptions {
   bool no_richardson{false};
   bool json{false};
   bool quiet{false};
-};
-
-// A progress line on stderr: redrawn in place on a terminal, every 10 % otherwise.
-class Progress {
- public:
-  Progress(bool enabled, std::string label)
-      : enabled_(enabled), tty_(isatty(STDERR_FILENO) == 1), label_(std::move(label)) {}
-  void operator()(int done, int total) {
-    if (!enabled_ || total <= 0) return;
-    const int pct = static_cast<int>(100.0 * done / total);
-    const bool last = done >= total;
-    if (tty_ ? (pct == last_pct_ && !last) : !(last || pct / 10 != last_pct_ / 10)) return;
-    last_pct_ = pct;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double eta = done > 0 ? elapsed / done * (total - done) : 0.0;
-    constexpr int kWidth = 30;
-    char bar[kWidth + 1];
-    for (int i = 0; i < kWidth; ++i) bar[i] = i < pct * kWidth / 100 ? '#' : '.';
-    bar[kWidth] = '\0';
-    std::fprintf(stderr, "%s%s [%s] %3d%%  %d/%d  %.1f s, ETA %.1f s%s", tty_ ? "\r" : "",
-                 label_.c_str(), bar, pct, done, total, elapsed, eta,
-                 tty_ ? (last ? "\n" : "") : "\n");
-    std::fflush(stderr);
-  }
-  void note(const std::string& what) const {
-    if (enabled_) std::fprintf(stderr, "%s\n", what.c_str());
-  }
-
- private:
-  bool enabled_;
-  bool tty_;
-  std::string label_;
-  int last_pct_{-1};
-  std::chrono::steady_clock::time_point start_{std::chrono::steady_clock::now()};
 };
 
 const char* criterion_name(int c) {

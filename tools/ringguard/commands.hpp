@@ -13,5 +13,8 @@ void add_section(CLI::App& app, int& exit_code);
 void add_cycle(CLI::App& app, int& exit_code);
 void add_thermal(CLI::App& app, int& exit_code);
 void add_plot(CLI::App& app, int& exit_code);
+void add_tables(CLI::App& app, int& exit_code);
+void add_inspect(CLI::App& app, int& exit_code);
+void add_validate(CLI::App& app, int& exit_code);
 
 }  // namespace ringguard::cli

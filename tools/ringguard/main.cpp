@@ -16,7 +16,10 @@ int main(int argc, char** argv) {
   ringguard::cli::add_section(app, exit_code);
   ringguard::cli::add_cycle(app, exit_code);
   ringguard::cli::add_thermal(app, exit_code);
+  ringguard::cli::add_validate(app, exit_code);
   ringguard::cli::add_plot(app, exit_code);
+  ringguard::cli::add_tables(app, exit_code);
+  ringguard::cli::add_inspect(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

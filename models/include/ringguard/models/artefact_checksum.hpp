@@ -9,12 +9,13 @@
 //
 // Dataset checksum: the CRC of the byte stream
 //     path (UTF-8, e.g. "/sapphire/transition") · 0x00 · element-type code (1 byte:
-//     0 float64, 1 int32, 2 uint8) · rank (u64) · each extent (u64) · the elements in C
-//     (file) order,
+//     0 float64, 1 int32, 2 uint8, 3 float32) · rank (u64) · each extent (u64) · the
+//     elements in C (file) order,
 // every integer little-endian, a float64 as the little-endian bytes of its IEEE-754 bit
-// pattern, an int32 as its two's-complement little-endian bytes. It is over the values, not
-// the file's storage, so HDF5's byte order, chunking or compression do not change it. Stored
-// as the dataset's "checksum" attribute, 16 lower-case hex digits.
+// pattern (a float32 likewise, 4 bytes), an int32 as its two's-complement little-endian
+// bytes. It is over the values, not the file's storage, so HDF5's byte order, chunking or
+// compression do not change it. Stored as the dataset's "checksum" attribute, 16 lower-case
+// hex digits.
 //
 // Root checksum: the CRC of
 //     for every dataset of the file in ascending byte order of path: path · 0x00 · its

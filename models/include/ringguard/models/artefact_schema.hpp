@@ -5,7 +5,13 @@
 // loader (rt/artefact.hpp) both run check_datasets() on this data, so a file the writer
 // accepts is one the loader accepts and the rules live in one place.
 //
-// Version major.minor (kArtefactSchemaMajor/Minor, root attribute "schema_version" = "1.0").
+// Version major.minor (kArtefactSchemaMajor/Minor, root attribute "schema_version" = "1.1").
+// 1.0: /engine, /lubricant, /sapphire. 1.1 adds the ring tables (/ring: both faces' tables
+// with their four axes, the asperity, viscosity and evaporation tables of
+// models::RingTablesView and its scalar constants), the estimator's ring data
+// (/ring/estimator: models::RingEstimatorDataView) and what the daemon needs to drive the
+// sapphire model's inputs (/sapphire/drive: the heat-input zone layout and the design-point
+// gas-side pattern input); and the element type float32 and rank 5 for the face values.
 // A loader refuses a file of another major (newer or older); it accepts any minor ≥
 // required_minor() (the largest since_minor of a required dataset it reads) and ignores
 // datasets it does not know (a newer minor's additions). Minors only add: never change or
@@ -15,7 +21,7 @@
 //   - root attributes, all strings: RootAttributeSpec below (schema, schema_version,
 //     generator, generator_version, config_hash, solver_settings, created_utc,
 //     checksum_algorithm, checksum);
-//   - groups /engine, /lubricant, /sapphire (later /ring, …) of datasets; a scalar is a
+//   - groups /engine, /lubricant, /sapphire, /ring of datasets; a scalar is a
 //     dataset of shape [1]; every dataset carries the string attributes "units" (exactly the
 //     schema's, "1" for dimensionless), "description" and "checksum" (artefact_checksum.hpp);
 //     axes also "extrapolation" and tables "uncertainty" where the schema states one;
@@ -29,11 +35,11 @@
 // from a fixed number, the value of an int32 [1] dataset, or the extent of another dataset's
 // axis (DimensionSpec). Checks, in this order over all datasets (the first failure is
 // reported): presence of the required datasets; element type; dimensions and shapes; units;
-// then per dataset finite values (float64), the value range, indices within their dimension,
-// and ordering (axes strictly increasing). The checksums are verified after these (the loader),
-// because a value check names the index of the bad value.
+// then per dataset finite values (float64, float32), the value range, indices within their
+// dimension, and ordering (axes strictly increasing). The checksums are verified after these (the
+// loader), because a value check names the index of the bad value.
 //
-// Adding a group (e.g. the ring tables of issue 6): append DimensionSpec entries for its
+// Adding a group (as 1.1 added /ring): append DimensionSpec entries for its
 // sizes and DatasetSpec entries for its datasets to the arrays in
 // models/src/artefact_schema.cpp, each with since_minor = the new minor, and bump
 // kArtefactSchemaMinor. Axes are DatasetSpec entries with is_axis = true and their
@@ -57,7 +63,7 @@ namespace ringguard::models {
 
 inline constexpr std::string_view kArtefactSchemaName = "ringguard.artefact";
 inline constexpr int kArtefactSchemaMajor = 1;
-inline constexpr int kArtefactSchemaMinor = 0;
+inline constexpr int kArtefactSchemaMinor = 1;
 
 struct SchemaVersion {
   int major{0};
@@ -71,6 +77,7 @@ enum class ElementType : std::uint8_t {
   kFloat64 = 0,  ///< IEEE 754 binary64
   kInt32 = 1,    ///< two's complement, signed
   kUInt8 = 2,
+  kFloat32 = 3,  ///< IEEE 754 binary32 (since 1.1: the ring face values)
 };
 [[nodiscard]] const char* to_string(ElementType t) noexcept;
 [[nodiscard]] std::size_t element_size(ElementType t) noexcept;
@@ -120,7 +127,7 @@ struct Extent {
   std::int64_t offset{0};
 };
 
-inline constexpr int kMaxRank = 4;
+inline constexpr int kMaxRank = 5;
 inline constexpr double kNoBound = std::numeric_limits<double>::infinity();
 
 struct DatasetSpec {
@@ -169,13 +176,14 @@ struct ArtefactSchema {
 [[nodiscard]] int required_minor(const ArtefactSchema& s) noexcept;
 
 /// One dataset's values, as read from a file or about to be written: the span of `type`
-/// holds count() elements in C order (the file's order), the other two are empty.
+/// holds count() elements in C order (the file's order), the others are empty.
 struct DatasetValues {
   ElementType type{ElementType::kFloat64};
   std::vector<std::uint64_t> dims;
   std::span<const double> f64;
   std::span<const std::int32_t> i32;
   std::span<const std::uint8_t> u8;
+  std::span<const float> f32;
   std::string units;  ///< its "units" attribute
   /// Product of dims (1 for rank 0).
   [[nodiscard]] std::uint64_t count() const noexcept;
@@ -196,7 +204,7 @@ enum class SchemaFault : std::uint8_t {
   kWrongType = 3,       ///< element type differs from the schema's
   kWrongShape = 4,      ///< rank or an extent differs (or a dimension source is bad)
   kWrongUnits = 5,      ///< "units" attribute differs
-  kNonFinite = 6,       ///< NaN or ±inf in a float64 dataset
+  kNonFinite = 6,       ///< NaN or ±inf in a float64 or float32 dataset
   kOutOfRange = 7,      ///< a value outside [min, max] or an index outside its dimension
   kNonMonotonic = 8,    ///< ordering violated (axes: not strictly increasing)
 };

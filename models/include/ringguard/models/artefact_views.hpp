@@ -69,4 +69,30 @@ struct LubricantArtefactView {
   }
 };
 
+/// /sapphire/drive (schema 1.1): how the loop feeds models::SapphireRiskModel's zone inputs
+/// (offline::BoreZoneLayout of the model it was built with). Zone index j·zones_around + c
+/// of the bore patch θ ∈ [θ0 + c·2π/zones_around, …), mesh z ∈ [z_min + j·Δ, …), Δ =
+/// (z_max − z_min)/zones_axial, the last row closed at z_max; mesh z = deck z −
+/// mesh_z_offset_m. With pattern_input the last input (index zones_around·zones_axial) is
+/// the gas side's axial pattern, pattern_design_W_per_m2 at the design point.
+struct SapphireDriveView {
+  int zones_around{0};
+  int zones_axial{0};
+  double theta_start_rad{0.0};
+  double z_min_m{0.0};  ///< mesh z
+  double z_max_m{0.0};  ///< mesh z, > z_min_m
+  double mesh_z_offset_m{0.0};
+  bool pattern_input{false};
+  double pattern_design_W_per_m2{0.0};
+  double friction_to_bore_fraction{0.0};  ///< share of the ring friction power into the bore
+
+  /// Inputs of the model: zones_around·zones_axial (+ 1 with the pattern).
+  [[nodiscard]] int input_count() const noexcept {
+    return zones_around * zones_axial + (pattern_input ? 1 : 0);
+  }
+  /// Zone of the bore point at angle φ (rad, any finite value: wrapped) and deck z (m);
+  /// −1 outside the zones' z range or for non-finite inputs. No allocation.
+  [[nodiscard]] int zone_of(double phi_rad, double deck_z_m) const noexcept;
+};
+
 }  // namespace ringguard::models

@@ -33,8 +33,8 @@
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.
 //
-// The sapphire thermal sub-step (sapphire_risk.hpp) is composed by the caller: it takes
-// friction_power_W_per_m() (per node, W per m of circumference) after each step.
+// The sapphire thermal sub-step (sapphire_risk.hpp) is composed in cylinder_estimator.hpp:
+// it takes friction_power_W_per_m() (per node, W per m of circumference) after each step.
 //
 // Life cycle: RingEstimatorModel is const after construction (it holds the table views — the
 // artefact memory must outlive it — and the factorised ring stiffness); RingEstimator holds
@@ -128,6 +128,8 @@ struct RingEstimatorInputs {
   std::span<const double> bore_temperature_K;  ///< optional N×M ([i·M + k]): bore temperature
                                                ///< at the cells, for evaporation; refreshed
                                                ///< `evaporation_rows_per_step` rows a step
+                                               ///< (rows next_evaporation_row() …, cyclic):
+                                               ///< only those are read and must be > 0
   std::span<const double> supplied_film_m;     ///< optional N: measured supply (m) on upstrokes,
                                                ///< ≥ 0; +inf: flooded
 };
@@ -210,6 +212,11 @@ class RingEstimator {
   [[nodiscard]] int local_evaluations() const noexcept { return evaluations_; }
   [[nodiscard]] int coupling_iterations() const noexcept { return coupling_its_; }
   [[nodiscard]] double total_friction_power_W() const noexcept { return total_power_; }
+  /// The first bore row (k) the next step refreshes from bore_temperature_K; it refreshes
+  /// settings().evaporation_rows_per_step rows from there, cyclically. A caller that owns
+  /// the bore field may fill just those rows.
+  [[nodiscard]] int next_evaporation_row() const noexcept { return rate_row_; }
+  [[nodiscard]] double time_s() const noexcept { return time_s_; }
 
  private:
   double solve_node(int i, double target, double h_start, bool& converged) noexcept;

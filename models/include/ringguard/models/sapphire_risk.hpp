@@ -192,6 +192,23 @@ class SapphireRiskModel {
   /// positive into the wall). Outputs and risk() are updated.
   SapphireStatus step(std::span<const double> zone_flux_W_per_m2) noexcept;
 
+  /// The same step split into `phases` pieces of about equal arithmetic (the real-time loop
+  /// spreads one thermal sub-step over the loop steps of its sub-interval, so that no loop
+  /// step carries it all). begin_phased_step() checks and copies the fluxes (and the
+  /// current ambient inputs) — the statuses of step() for bad input, nothing started then —
+  /// and does no product; each advance_phased_step() does the next 1/phases of the work:
+  /// A_d z, B_d u, then the node, camera and stress rows at the new state, column range by
+  /// column range (work ∝ rows × columns); the call that does the last phase converts,
+  /// corrects, commits the new state and outputs, sets `result` to what step() would have
+  /// returned and returns true. Until then state(), the outputs and risk() are those before
+  /// the step. The arithmetic is step()'s, in step()'s order: bit-identical results.
+  /// A new begin_phased_step() abandons an unfinished one. step(), correct(), reset() and
+  /// set_state() must not be called while a phased step is pending (phased_step_pending();
+  /// they would be overwritten at its commit). noexcept, no allocation.
+  SapphireStatus begin_phased_step(std::span<const double> zone_flux_W_per_m2, int phases) noexcept;
+  bool advance_phased_step(SapphireStatus& result) noexcept;
+  [[nodiscard]] bool phased_step_pending() const noexcept { return phase_pending_; }
+
   /// IR correction with camera zone temperatures (K, camera_count values) and a validity
   /// flag per zone (non-zero = valid). Outputs and risk() are updated.
   SapphireStatus correct(std::span<const double> camera_temps_K,
@@ -212,7 +229,12 @@ class SapphireRiskModel {
   [[nodiscard]] std::span<const double> camera_temperatures_K() const noexcept { return cam_t_; }
 
  private:
-  bool update_outputs() noexcept;            // from z_; false if a table range was left
+  bool update_outputs() noexcept;  // from z_; false if a table range was left
+  bool update_outputs_from(std::span<const double> node_v, std::span<const double> cam_v,
+                           std::span<const double> stress) noexcept;  // products given
+  SapphireStatus finish_step(bool in_range) noexcept;  // heating rates and risk after a step
+  [[nodiscard]] std::size_t segment_rows(int seg) const noexcept;
+  [[nodiscard]] std::size_t segment_cols(int seg) const noexcept;
   bool update_risk(bool in_range) noexcept;  // in_range, cleared if the strength table was left
   [[nodiscard]] double to_v(double temp_K, bool& in_range) const noexcept;
   [[nodiscard]] double to_t(double v_K, bool& in_range) const noexcept;
@@ -224,6 +246,11 @@ class SapphireRiskModel {
   std::vector<double> z_, z_next_, u_;
   std::vector<double> node_v_, node_t_, cam_t_, stress_, sigma1_;
   std::vector<double> history_, rate_, innovation_;
+  // Phased step (begin_phased_step): the products at the new state and the cursor.
+  std::vector<double> phase_z_, phase_bu_, phase_node_v_, phase_cam_v_, phase_stress_, phase_u_;
+  std::size_t phase_work_total_{0}, phase_work_done_{0}, phase_col_{0};
+  int phases_{1}, phase_{0}, phase_seg_{0};
+  bool phase_pending_{false};
   double rate_gain_per_s_{0.0};  // β/((1 − β)Δt)
   double history_beta_{0.0};     // 1 − e^(−Δt/τ)
   SapphireRisk risk_{};

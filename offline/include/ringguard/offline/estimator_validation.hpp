@@ -15,6 +15,7 @@
 // Setup-time and offline (allocates, runs whole cycles). Throws like run_cycles.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,8 +56,13 @@ struct PointValidation {
                                            ///< converge (step_converged = 0): reported, not
                                            ///< counted above (the reference is the last
                                            ///< Newton iterate there)
-  ErrorStats friction_step;       ///< per step, ring total |ΔF_f|/mean ring total (away from DC)
-  double friction_mean_rel{0.0};  ///< cycle-mean friction (ring total), relative error
+  ErrorStats supply;  ///< upstroke supply h̄ from the bore state, |h̄_est − h̄_full|/h̄_full over
+                      ///< node-steps away from dead centres where the full solve's h̄ is finite
+                      ///< and > 1 nm (tells bore-state drift from table error)
+  ErrorStats film_left;      ///< downstroke film left behind (what the bore state receives),
+                             ///< relative, node-steps away from dead centres with a film > 1 nm
+  ErrorStats friction_step;  ///< per step, ring total |ΔF_f|/mean ring total (away from DC)
+  double friction_mean_rel{0.0};        ///< cycle-mean friction (ring total), relative error
   double friction_power_mean_rel{0.0};  ///< cycle-mean friction power, relative error
   double wear_cycle_rel{0.0};           ///< bore wear volume per cycle, relative error
   double ring_wear_cycle_rel{0.0};      ///< ring wear per cycle, relative error
@@ -86,6 +92,16 @@ struct ValidationReport {
   ErrorStats h_min_dead_centres_all;
 };
 
+/// Where a validation run is (for progress displays).
+struct ValidationProgress {
+  std::size_t point{0};   ///< 0-based index of the point being run
+  std::size_t points{0};  ///< points in all
+  int cycle{0};           ///< full solve: 1-based cycle; 0 once the estimator runs
+  int max_cycles{0};
+  int step{0};  ///< 0-based within the cycle
+  int steps{0};
+};
+
 /// The configuration of a held-out point (base with the point's changes).
 [[nodiscard]] models::EngineConfig apply(const models::EngineConfig& base, const HeldOutPoint& p);
 
@@ -95,9 +111,9 @@ struct ValidationReport {
 /// Runs the comparison. `tables` may be null: then they are generated from `base` with
 /// `settings.grid` (the tables do not depend on speed, pressure, temperature or supply —
 /// ring_tables.hpp — so one set serves every point).
-[[nodiscard]] ValidationReport validate_estimator(const models::EngineConfig& base,
-                                                  const std::vector<HeldOutPoint>& points,
-                                                  const ValidationSettings& settings = {},
-                                                  const models::RingTables* tables = nullptr);
+[[nodiscard]] ValidationReport validate_estimator(
+    const models::EngineConfig& base, const std::vector<HeldOutPoint>& points,
+    const ValidationSettings& settings = {}, const models::RingTables* tables = nullptr,
+    const std::function<void(const ValidationProgress&)>& progress = {});
 
 }  // namespace ringguard::offline

@@ -83,7 +83,7 @@ Eigen::VectorXd zone_mean_flux_W_per_m2(const CylinderThermalFe& fe,
 
 /// What is not in the configuration. Assumptions, stated with their reason.
 struct SapphireModelOptions {
-  /// Heat-input zones: 8 × 6 (45° × 15 mm on the optical engine's 91 mm ring band) — the
+  /// Heat-input zones: 8 × 4 (45° × ≈ 23 mm on the optical engine's 91 mm ring band) — the
   /// ring's cycle-mean heat varies slowly round the bore; along the stroke it peaks near the
   /// dead centres, which the rows resolve only coarsely (`ringguard thermal` reports the
   /// projection error separately).

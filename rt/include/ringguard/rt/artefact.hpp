@@ -3,8 +3,11 @@
 //
 // load_artefact() reads every dataset the schema defines for the file's minor version into
 // memory owned by the returned Artefact (the only allocation phase; afterwards everything
-// is const) and gives the real-time code views over it: models::SapphireRomView,
-// models::EngineArtefactView, models::LubricantArtefactView, and generic access by path.
+// is const) and gives the real-time code views over it: models::SapphireRomView (and the
+// models::SapphireDriveView that says how to feed its inputs), models::EngineArtefactView,
+// models::LubricantArtefactView, models::RingTablesView and models::RingEstimatorDataView —
+// so that models::RingEstimatorModel(a.ring_tables(), a.ring_estimator_data()) is built
+// straight from the loaded memory — and generic access by path.
 // It never throws and never crashes on a bad file: it returns a result with an error code
 // and a message that names the file and the thing that is wrong. HDF5's automatic error
 // printing is off while it probes (and restored afterwards); HDF5's own error text is
@@ -13,7 +16,8 @@
 // Checks, in order; the first failure is returned:
 //   1. the file: present (kFileMissing), readable (kFileUnreadable), an HDF5 signature
 //      (kNotHdf5), openable by HDF5 (kTruncated: truncated or its metadata damaged);
-//   2. root attributes: schema = "ringguard.artefact" (kNotAnArtefact); schema_version of
+//   2. root attributes: schema = "ringguard.artefact" (kNotAnArtefact; a ring-table shard of
+//      `ringguard tables --shard` is named as such); schema_version of
 //      the same major (kSchemaTooNew / kSchemaTooOld, both versions in the message) and a
 //      minor ≥ models::required_minor() (kSchemaTooOld); the required attributes present
 //      as strings (kBadAttribute);
@@ -25,7 +29,10 @@
 //   4. checksums (models/artefact_checksum.hpp): each dataset's (kChecksumMismatch naming
 //      it), then the root checksum over all datasets and root attributes;
 //   5. the config hash against the daemon's (kConfigHashMismatch, both hashes);
-//   6. the models' own validation of the views (kInvalidModel).
+//   6. the models' own validation of the views (kInvalidModel): the crank, the sapphire
+//      model (models::validate), the drive's input count against the sapphire model's, the
+//      face tables' axis_uniform flags against their nodes, and a models::RingEstimatorModel
+//      built on the ring views (its error() in the message).
 // Load time only: allocates, does file I/O; never call it from the RT thread.
 #pragma once
 
@@ -38,6 +45,8 @@
 
 #include "ringguard/models/artefact_schema.hpp"
 #include "ringguard/models/artefact_views.hpp"
+#include "ringguard/models/ring_estimator.hpp"
+#include "ringguard/models/ring_tables.hpp"
 #include "ringguard/models/sapphire_risk.hpp"
 
 namespace ringguard::rt {
@@ -94,6 +103,14 @@ class Artefact {
   [[nodiscard]] const models::LubricantArtefactView& lubricant() const noexcept {
     return lubricant_;
   }
+  /// How to feed the sapphire model's zone inputs (/sapphire/drive).
+  [[nodiscard]] const models::SapphireDriveView& sapphire_drive() const noexcept { return drive_; }
+  /// The ring tables (/ring), views over this object's memory.
+  [[nodiscard]] const models::RingTablesView& ring_tables() const noexcept { return ring_; }
+  /// The estimator's ring data (/ring/estimator with the geometry of /engine).
+  [[nodiscard]] const models::RingEstimatorDataView& ring_estimator_data() const noexcept {
+    return estimator_;
+  }
   /// A dataset by path (nullptr when the file's minor does not have it). dims as in the
   /// file; the values in the file's C order, except entries with
   /// memory = kColumnMajor, which are held column-major.
@@ -118,12 +135,16 @@ class Artefact {
   std::vector<std::vector<double>> f64_;
   std::vector<std::vector<std::int32_t>> i32_;
   std::vector<std::vector<std::uint8_t>> u8_;
+  std::vector<std::vector<float>> f32_;
   std::vector<models::NamedDataset> named_;
   std::vector<std::uint64_t> checksums_;  // per named_ entry
   models::SapphireRomView sapphire_{};
   int camera_period_{0};
   models::EngineArtefactView engine_{};
   models::LubricantArtefactView lubricant_{};
+  models::SapphireDriveView drive_{};
+  models::RingTablesView ring_{};
+  models::RingEstimatorDataView estimator_{};
 };
 
 /// Either an artefact (error kNone) or why not.
@@ -143,8 +164,9 @@ struct ArtefactLoadResult {
 /// a configuration (`ringguard inspect`). Never throws.
 [[nodiscard]] ArtefactLoadResult load_artefact_for_inspection(const std::string& path) noexcept;
 
-/// A human summary: the root attributes, the groups' key figures and every dataset with
-/// type, shape, units and checksum. Multi-line, ends with a newline.
+/// A human summary: the root attributes, the groups' key figures (with the ring tables'
+/// grids) and every dataset with type, shape, units, size and checksum. Multi-line, ends with a
+/// newline.
 [[nodiscard]] std::string artefact_summary_text(const Artefact& a);
 /// The same as one JSON object.
 [[nodiscard]] std::string artefact_summary_json(const Artefact& a);
