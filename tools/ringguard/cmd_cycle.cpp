@@ -17,6 +17,7 @@
 
 #include "commands.hpp"
 #include "config/engine_config_toml.hpp"
+#include "options.hpp"
 #include "ringguard/models/ring_section.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/cycle_output.hpp"
@@ -85,12 +86,7 @@ std::string regime_json(const offline::CycleSummary& s) {
 
 int run_cycle(const CycleOptions& o) {
   models::EngineConfig cfg;
-  try {
-    cfg = config::load_engine_config(o.config);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "ringguard cycle: %s\n", e.what());
-    return 2;
-  }
+  if (!load_config("ringguard cycle", o.config, cfg)) return 2;
   const std::string hash = config::config_hash(cfg);
   const std::string partial = o.output + ".partial";
   {  // fail now, not after the solve, if the output cannot be written

@@ -23,6 +23,7 @@
 
 #include "commands.hpp"
 #include "config/engine_config_toml.hpp"
+#include "options.hpp"
 #include "progress.hpp"
 #include "ringguard/models/artefact_checksum.hpp"
 #include "ringguard/offline/artefact_writer.hpp"
@@ -100,12 +101,7 @@ int run_tables(const TablesOptions& o) {
     return 2;
   }
   models::EngineConfig cfg;
-  try {
-    cfg = config::load_engine_config(o.config);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", me, e.what());
-    return 2;
-  }
+  if (!load_config(me, o.config, cfg)) return 2;
   if (!cfg.sapphire.enabled) {
     std::fprintf(stderr,
                  "%s: %s has no sapphire cylinder ([sapphire] enabled = true is needed: the "

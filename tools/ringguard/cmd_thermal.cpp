@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "config/engine_config_toml.hpp"
+#include "options.hpp"
 #include "progress.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/sapphire_model.hpp"
@@ -44,12 +45,7 @@ const char* criterion_name(int c) {
 int run_thermal(const ThermalOptions& o) {
   const char* me = "ringguard thermal";
   models::EngineConfig cfg;
-  try {
-    cfg = config::load_engine_config(o.config);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", me, e.what());
-    return 2;
-  }
+  if (!load_config(me, o.config, cfg)) return 2;
   if (!cfg.sapphire.enabled) {
     std::fprintf(stderr,
                  "%s: %s has no sapphire cylinder ([sapphire] enabled = true is needed; "

@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "config/engine_config_toml.hpp"
+#include "options.hpp"
 #include "progress.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/estimator_validation.hpp"
@@ -104,12 +105,7 @@ struct ThermalCheck {
 int run_validate(const ValidateOptions& o) {
   const char* me = "ringguard validate";
   models::EngineConfig cfg;
-  try {
-    cfg = config::load_engine_config(o.config);
-  } catch (const config::ConfigError& e) {
-    std::fprintf(stderr, "%s: %s\n", me, e.what());
-    return 2;
-  }
+  if (!load_config(me, o.config, cfg)) return 2;
   if (o.thermal && !cfg.sapphire.enabled) {
     std::fprintf(stderr, "%s: --thermal needs [sapphire] enabled = true in %s\n", me,
                  o.config.c_str());

@@ -1,5 +1,7 @@
 #include "options.hpp"
 
+#include "config/engine_config_toml.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +48,16 @@ bool parse_number(const NumberSpec& s, const std::string& text, const std::strin
   }
   if (!check_range(s, v, name, where, error)) return false;
   out = v;
+  return true;
+}
+
+bool load_config(const char* command, const std::string& path, models::EngineConfig& cfg) {
+  try {
+    cfg = config::load_engine_config(path);
+  } catch (const config::ConfigError& e) {
+    std::fprintf(stderr, "%s: %s\n", command, e.what());
+    return false;
+  }
   return true;
 }
 

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "ringguard/models/engine_config.hpp"
+
 namespace ringguard::cli {
 
 struct NumberSpec {
@@ -29,5 +31,10 @@ struct NumberSpec {
 [[nodiscard]] bool parse_number(const NumberSpec& s, const std::string& text,
                                 const std::string& name, const std::string& where, double& out,
                                 std::string& error);
+
+/// Loads and validates an engine configuration (tools/config); on failure prints
+/// "<command>: <every problem>" on stderr and returns false (the commands' exit code 2).
+[[nodiscard]] bool load_config(const char* command, const std::string& path,
+                               models::EngineConfig& cfg);
 
 }  // namespace ringguard::cli
