@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -197,9 +198,12 @@ std::size_t ring_table_columns(const RingTableGrid& grid) {
 
 std::string ring_table_grid_text(const RingTableGrid& g) {
   const auto f = [](const char* k, double v) {
+    // The shortest of 15 or 17 significant digits that reads back as v (exact, and -6.9 stays
+    // "-6.9" rather than "-6.9000000000000004").
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%s=%.17g", k, v);
-    return std::string(buf);
+    std::snprintf(buf, sizeof buf, "%.15g", v);
+    if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(k) + "=" + buf;
   };
   return f("film_log_min", g.film_log_min) + " " + f("film_log_max", g.film_log_max) + " " +
          f("film_nodes", g.film_nodes) + " " + f("supply_nodes", g.supply_nodes) + " " +
