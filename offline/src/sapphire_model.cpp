@@ -433,12 +433,14 @@ ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
   const auto& rom = m.rom;
   const auto surface_fe = [&rom](int out) { return rom.node_output_fe_node[sz(out)]; };
   Eigen::VectorXd prev_truth;
+  std::vector<double> rom_start;  // the reduced model's own start, for its rise
   for (int k = 0; k <= outputs_n; ++k) {
     if (k > 0) {
       for (int s = 0; s < rom_steps; ++s) (void)model.step(u_vec);
     }
     const Eigen::VectorXd& tr = truth[sz(k)];
     const auto node_t = model.node_temperatures_K();
+    if (k == 0) rom_start.assign(node_t.begin(), node_t.end());
     double max_fe = 0.0, max_rom = 0.0, err = 0.0;
     for (int out : rom.surface_outputs) {
       const double a = tr[surface_fe(out)], b = node_t[sz(out)];
@@ -446,6 +448,7 @@ ThermalScenarioResult run_thermal_scenario(const models::EngineConfig& cfg,
       max_rom = std::max(max_rom, b);
       err = std::max(err, std::abs(a - b));
       r.peak_rise_K = std::max(r.peak_rise_K, a - truth[0][surface_fe(out)]);
+      r.rom_peak_rise_K = std::max(r.rom_peak_rise_K, b - rom_start[sz(out)]);
     }
     double wall_fe = 0.0, wall_rom = 0.0, wall_err = 0.0;
     for (std::size_t w = 0; w < rom.wall_inner_outputs.size(); ++w) {

@@ -9,8 +9,11 @@ Checks:
  - a grid study: the same point on a much coarser ring table grid is less accurate (median
    film error), so the command really compares the reduced model with the full solve;
  - the text report names every point and quantity;
+ - --thermal: the full FE's peak temperature rise equals what `ringguard thermal` reports
+   for the same scenario, and the relative difference printed is recomputed;
  - the error paths: --only outside the set, a malformed --table-grid, --thermal on a
-   configuration without [sapphire]: a message naming the problem, exit code 2.
+   configuration without [sapphire], a --thermal-duration that is not a whole number of
+   intervals (refused before any solve): a message naming the problem, exit code 2.
 """
 import json
 import os
@@ -80,6 +83,33 @@ with tempfile.TemporaryDirectory() as tmp:
     for word in ("point 1:", "h_min away from dead centres", "h_min at dead centres",
                  "cycle-mean friction", "wear per cycle", "upstroke supply", "targets"):
         check(word in out, "text report shows '%s'" % word)
+
+    # --thermal: the peak rise of the full FE must be what `ringguard thermal` reports for the
+    # same scenario (a second path), and the verdict must follow |rise_rom - rise_fe|/rise_fe.
+    tcfg = cli_common.coarse_config(SRC, tmp, {"mesh_n_theta": "24", "mesh_n_z": "20",
+                                               "mesh_n_r": "3", "thermal_time_step_s": "1.0"},
+                                    name="thermal.toml")
+    rc, out, err = run(["-c", tcfg, "--points", "quick", "--only", "2", "--table-grid",
+                        "8,3,2,1", "--thermal", "--thermal-duration", "10",
+                        "--friction-scale", "10", "--json", "-q"])
+    check(rc in (0, 1), "--thermal runs (exit %d: %s)" % (rc, err.strip()[-300:]))
+    if rc in (0, 1):
+        th = json.loads(out)["thermal"]
+        t = subprocess.run([RG, "thermal", "-c", tcfg, "--duration", "10", "--interval", "1",
+                            "--friction-scale", "10", "--json", "-q"], capture_output=True,
+                           text=True, timeout=600)
+        check(t.returncode == 0, "ringguard thermal on the same scenario")
+        if t.returncode == 0:
+            fe = json.loads(t.stdout)["fe"]["peak_rise_K"]
+            print("peak rise: validate FE %.4f K, reduced %.4f K; thermal FE %.4f K"
+                  % (th["fe_peak_rise_K"], th["rom_peak_rise_K"], fe))
+            check(abs(th["fe_peak_rise_K"] - fe) <= 1e-5 * fe + 1e-6,
+                  "FE peak rise equals ringguard thermal's")
+        check(th["fe_peak_rise_K"] > 0.1, "friction x 10 heats the bore")
+        rel = abs(th["rom_peak_rise_K"] - th["fe_peak_rise_K"]) / th["fe_peak_rise_K"]
+        check(abs(th["peak_rise_rel"] - rel) <= 1e-6 + 1e-4 * rel, "peak_rise_rel recomputed")
+    rc, _, err = run(["-c", tcfg, "--thermal", "--thermal-duration", "3.3"])
+    check(rc == 2 and "duration" in err, "--thermal-duration not a whole interval: exit 2 at once")
 
     rc, _, err = run(["-c", cfg, "--points", "quick", "--only", "3"])
     check(rc == 2 and "--only 3" in err, "--only outside the set: exit 2 naming it")

@@ -135,6 +135,21 @@ int run_validate(const ValidateOptions& o) {
   offline::ValidationReport report;
   offline::RingTableReport table_report;
   ThermalCheck th;
+  // The thermal scenario's options are checked before any solve (a bad --thermal-duration
+  // must not wait for the ring points).
+  offline::SapphireModelSetup setup;
+  offline::ThermalScenarioOptions so;
+  if (o.thermal) {
+    try {
+      setup = offline::sapphire_model_setup(cfg, offline::gas_side_cycle(cfg));
+      so.duration_s = o.thermal_duration_s;
+      so.friction_scale = o.friction_scale;
+      offline::check_thermal_scenario(cfg, setup.rom.step_s, so);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", me, e.what());
+      return 2;
+    }
+  }
   try {
     Progress tp(!o.quiet, "ring tables");
     const models::RingTables tables = offline::generate_ring_tables(
@@ -170,24 +185,16 @@ int run_validate(const ValidateOptions& o) {
       const offline::CycleResult cycle = offline::run_cycles(cfg, [&cyc](const auto& p) {
         cyc((p.cycle - 1) * p.steps + p.step + 1, p.max_cycles * p.steps);
       });
-      const offline::GasSideCycle gas = offline::gas_side_cycle(cfg);
-      offline::SapphireModelSetup setup = offline::sapphire_model_setup(cfg, gas);
-      offline::ThermalScenarioOptions so;
-      so.duration_s = o.thermal_duration_s;
-      so.friction_scale = o.friction_scale;
-      offline::check_thermal_scenario(cfg, setup.rom.step_s, so);
       Progress note(!o.quiet, "");
       const offline::SapphireModel model = offline::build_sapphire_model(
           std::move(setup), [&note](const std::string& s) { note.note("sapphire model: " + s); });
       Progress fe(!o.quiet, "thermal: full FE");
       const offline::ThermalScenarioResult r =
           offline::run_thermal_scenario(cfg, cycle, model, so, [&fe](int d, int t) { fe(d, t); });
-      // Peak temperature rise over the run: max over time of the hottest bore node, less the
-      // start (both models start from the same steady state).
-      th.fe_peak_rise_K =
-          *std::max_element(r.fe_max_bore_K.begin(), r.fe_max_bore_K.end()) - r.fe_max_bore_K[0];
-      th.rom_peak_rise_K =
-          *std::max_element(r.rom_max_bore_K.begin(), r.rom_max_bore_K.end()) - r.rom_max_bore_K[0];
+      // Peak temperature rise: max over time and the monitoring grid of T(t) − T(0), each
+      // model from its own start (both start from the gas-side steady state).
+      th.fe_peak_rise_K = r.peak_rise_K;
+      th.rom_peak_rise_K = r.rom_peak_rise_K;
       th.rel =
           std::abs(th.rom_peak_rise_K - th.fe_peak_rise_K) / std::max(th.fe_peak_rise_K, 1e-12);
       th.max_bore_error_K = r.max_bore_error_K;

@@ -184,8 +184,9 @@ struct ThermalScenarioResult {
   double max_stress_reduction_error_Pa{0.0};
   // Summary.
   double initial_max_bore_K{0.0};
-  double peak_rise_K{0.0};     ///< max over t, grid of T_fe − T_fe(0)
-  double peak_stress_Pa{0.0};  ///< max over t, points of |σ| (FE)
+  double peak_rise_K{0.0};      ///< max over t, grid of T_fe − T_fe(0)
+  double rom_peak_rise_K{0.0};  ///< the same for the reduced model, T_rom − T_rom(0)
+  double peak_stress_Pa{0.0};   ///< max over t, points of |σ| (FE)
   double max_bore_error_K{0.0}, max_wall_error_K{0.0}, max_stress_error_Pa{0.0};
   double friction_power_W{0.0};  ///< into the bore (after the split and the scale)
   double gas_heat_in_W{0.0};     ///< gas side into the bore, ∫ h̄(z)(T̄(z) − T) dA (W),
