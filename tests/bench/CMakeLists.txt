@@ -37,6 +37,8 @@ ringguard_warnings(ringguard_bench_ring_estimator)
 add_executable(ringguard_bench_cylinder_estimator bench_cylinder_estimator.cpp)
 target_link_libraries(ringguard_bench_cylinder_estimator PRIVATE ringguard::offline
                                                                 ringguard::config)
+target_include_directories(ringguard_bench_cylinder_estimator PRIVATE
+                           ${PROJECT_SOURCE_DIR}/tests/helpers)
 target_compile_definitions(ringguard_bench_cylinder_estimator PRIVATE
                            RINGGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ringguard_warnings(ringguard_bench_cylinder_estimator)

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "config/engine_config_toml.hpp"
+#include "ring_test_config.hpp"
 #include "ringguard/models/cylinder_estimator.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/ring_tables.hpp"
@@ -56,26 +57,7 @@ void report(const char* what, std::vector<double>& us, double extra_evals) {
   std::printf("\n");
 }
 
-struct Drive {
-  m::RingEstimatorInputs in;
-  std::vector<double> p_cyl;
-  double dtheta;
-  long k = 0;
-  explicit Drive(const m::EngineConfig& cfg) {
-    in.time_step_s = 1e-4;
-    in.speed_rpm = 1500.0;
-    dtheta = 6.0 * in.speed_rpm * in.time_step_s;
-    const int n = static_cast<int>(720.0 / dtheta + 0.5);
-    for (int j = 0; j < n; ++j) p_cyl.push_back(o::cylinder_pressure_Pa(cfg, j * dtheta));
-  }
-  const m::RingEstimatorInputs& next() {
-    const auto j = static_cast<std::size_t>(k % static_cast<long>(p_cyl.size()));
-    in.crank_deg = static_cast<double>(j) * dtheta;
-    in.cylinder_pressure_Pa = in.back_pressure_Pa = p_cyl[j];
-    ++k;
-    return in;
-  }
-};
+using Drive = ringguard::test::CycleDrive;
 
 // The coupling of a built sapphire model: zones (mesh z → bore z), the gas-side inputs, the
 // monitoring grid on the bore as the ring's temperature grid.
@@ -175,13 +157,17 @@ int main(int argc, char** argv) {
   const o::SapphireModel sm1 = build(cfg, 1e-3);
   const m::SapphireRomView v1 = sm1.online->view();
   const Coupling c1(cfg, sm1, v1);
-  {  // 2. Composed, 1 ms model.
-    m::CylinderEstimator cyl(ring_model, v1, c1.view);
+  // The composed step timed alone, over the same drive; `start_state`: first set the model's
+  // state to its uniform coordinates (≈ T_ref + 1 K).
+  const auto time_composed = [&](const m::SapphireRomView& v, const Coupling& c,
+                                 const o::SapphireModel* start_state, const char* label) {
+    m::CylinderEstimator cyl(ring_model, v, c.view);
     if (!cyl.ok()) {
       std::fprintf(stderr, "%s\n", cyl.error().c_str());
       return 1;
     }
-    (void)cyl.thermal().set_state(sm1.online->view().uniform_coords);  // ≈ T_ref + 1 K
+    if (start_state != nullptr)
+      (void)cyl.thermal().set_state(start_state->online->view().uniform_coords);
     Drive d(cfg);
     us.clear();
     for (long s = 0; s < warm + steps; ++s) {
@@ -193,30 +179,21 @@ int main(int argc, char** argv) {
       if (st.ring == m::EstimatorStatus::kInvalidInput) return 2;
       if (s >= warm) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     }
-    report("composed step, thermal model at 1 ms (10 phases)", us, 0.0);
+    report(label, us, 0.0);
+    return 0;
+  };
+  // 2. Composed, 1 ms model.
+  if (const int rc =
+          time_composed(v1, c1, &sm1, "composed step, thermal model at 1 ms (10 phases)")) {
+    return rc;
   }
-
   const o::SapphireModel sm10 = build(cfg, 1e-2);
   const m::SapphireRomView v10 = sm10.online->view();
   const Coupling c10(cfg, sm10, v10);
-  {  // 3. Composed, 10 ms model: timing, then accuracy against the 1 ms model.
-    m::CylinderEstimator cyl(ring_model, v10, c10.view);
-    if (!cyl.ok()) {
-      std::fprintf(stderr, "%s\n", cyl.error().c_str());
-      return 1;
-    }
-    Drive d(cfg);
-    us.clear();
-    for (long s = 0; s < warm + steps; ++s) {
-      m::CylinderEstimatorInputs in;
-      in.ring = d.next();
-      const auto t0 = Clock::now();
-      const m::CylinderStatus st = cyl.step(in);
-      const auto t1 = Clock::now();
-      if (st.ring == m::EstimatorStatus::kInvalidInput) return 2;
-      if (s >= warm) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    }
-    report("composed step, thermal model at 10 ms (100 phases)", us, 0.0);
+  // 3. Composed, 10 ms model: timing, then accuracy against the 1 ms model.
+  if (const int rc =
+          time_composed(v10, c10, nullptr, "composed step, thermal model at 10 ms (100 phases)")) {
+    return rc;
   }
   {  // Accuracy of the 10 ms sub-rate: identical friction history (fixed film temperature).
     m::CylinderEstimator a(ring_model, v1, c1.view), b(ring_model, v10, c10.view);

@@ -1,11 +1,14 @@
-// Shared by the ring-table and ring-estimator tests: the coarse engine they run on, and the
-// table grid (the defaults, or a study's override).
+// Shared by the ring-table and ring-estimator tests and benchmarks: the coarse engine they run
+// on, the table grid (the defaults, or a study's override), and a driven engine cycle.
 #pragma once
 
 #include <cstdio>
 #include <cstdlib>
+#include <vector>
 
 #include "ringguard/models/engine_config.hpp"
+#include "ringguard/models/ring_estimator.hpp"
+#include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/ring_tables.hpp"
 
 namespace ringguard::test {
@@ -34,5 +37,28 @@ inline offline::RingTableGrid table_grid_from_env() {
   }
   return g;
 }
+
+/// A driven engine for the estimator: 1500 rpm, 10 kHz steps through consecutive crank angles,
+/// the configuration's cylinder pressure at the top edge and behind the ring.
+struct CycleDrive {
+  models::RingEstimatorInputs in;
+  std::vector<double> p_cyl;
+  double dtheta = 0.0;
+  long k = 0;
+  explicit CycleDrive(const models::EngineConfig& cfg) {
+    in.time_step_s = 1e-4;
+    in.speed_rpm = 1500.0;
+    dtheta = 6.0 * in.speed_rpm * in.time_step_s;
+    const int n = static_cast<int>(720.0 / dtheta + 0.5);
+    for (int j = 0; j < n; ++j) p_cyl.push_back(offline::cylinder_pressure_Pa(cfg, j * dtheta));
+  }
+  const models::RingEstimatorInputs& next() {
+    const auto j = static_cast<std::size_t>(k % static_cast<long>(p_cyl.size()));
+    in.crank_deg = static_cast<double>(j) * dtheta;
+    in.cylinder_pressure_Pa = in.back_pressure_Pa = p_cyl[j];
+    ++k;
+    return in;
+  }
+};
 
 }  // namespace ringguard::test

@@ -133,27 +133,7 @@ struct Thermal {
   }
 };
 
-// A driven engine: 1500 rpm, 10 kHz, the cycle's gas pressure.
-struct Drive {
-  m::RingEstimatorInputs in;
-  std::vector<double> p_cyl;
-  double dtheta = 0.0;
-  long k = 0;
-  explicit Drive(const m::EngineConfig& cfg) {
-    in.time_step_s = 1e-4;
-    in.speed_rpm = 1500.0;
-    dtheta = 6.0 * in.speed_rpm * in.time_step_s;
-    const int n = static_cast<int>(720.0 / dtheta + 0.5);
-    for (int j = 0; j < n; ++j) p_cyl.push_back(o::cylinder_pressure_Pa(cfg, j * dtheta));
-  }
-  const m::RingEstimatorInputs& next() {
-    const auto j = static_cast<std::size_t>(k % static_cast<long>(p_cyl.size()));
-    in.crank_deg = static_cast<double>(j) * dtheta;
-    in.cylinder_pressure_Pa = in.back_pressure_Pa = p_cyl[j];
-    ++k;
-    return in;
-  }
-};
+using Drive = ringguard::test::CycleDrive;
 
 double zone_top(const m::RingEstimatorModel& model) { return model.geometry().top_ring_tdc_z_m; }
 double zone_bottom(const m::RingEstimatorModel& model) {

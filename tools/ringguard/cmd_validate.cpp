@@ -158,7 +158,7 @@ int run_validate(const ValidateOptions& o) {
           tp(static_cast<int>(p.done), static_cast<int>(p.total));
         },
         o.threads, &table_report);
-    std::vector<std::unique_ptr<Progress>> bars;
+    std::unique_ptr<Progress> bar;  // one per point and stage
     std::size_t shown = points.size();
     int shown_stage = -1;
     report = offline::validate_estimator(
@@ -170,12 +170,12 @@ int run_validate(const ValidateOptions& o) {
             const std::string label = "point " + std::to_string(p.point + 1) + "/" +
                                       std::to_string(p.points) +
                                       (stage == 0 ? " full solve" : " estimator ");
-            bars.push_back(std::make_unique<Progress>(!o.quiet, label));
+            bar = std::make_unique<Progress>(!o.quiet, label);
           }
           if (stage == 0) {
-            (*bars.back())((p.cycle - 1) * p.steps + p.step + 1, p.max_cycles * p.steps);
+            (*bar)((p.cycle - 1) * p.steps + p.step + 1, p.max_cycles * p.steps);
           } else {
-            (*bars.back())(p.step + 1, p.steps);
+            (*bar)(p.step + 1, p.steps);
           }
         });
     report.tables = table_report;
