@@ -26,6 +26,7 @@ add_library(ringguard_models STATIC
   src/engine_config.cpp
   src/sapphire_risk.cpp
   src/cylinder_estimator.cpp
+  src/cylinder_pressure.cpp
   src/ring_tables.cpp
   src/ring_estimator.cpp
   src/artefact_schema.cpp

@@ -23,6 +23,7 @@ add_executable(ringguard
   ringguard/cmd_tables.cpp
   ringguard/cmd_inspect.cpp
   ringguard/cmd_validate.cpp
+  ringguard/cmd_replay.cpp
   ringguard/options.cpp
 )
 target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
@@ -30,7 +31,8 @@ target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generat
 target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::rt ringguard::config ringguard::models CLI11::CLI11
                                         tomlplusplus::tomlplusplus)
 target_compile_definitions(ringguard PRIVATE
-  RINGGUARD_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringguard_plot.py")
+  RINGGUARD_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringguard_plot.py"
+  RINGGUARD_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/configs/optical_engine.toml")
 ringguard_warnings(ringguard)
 
 # The daemon: rt + bus + models only, never offline (ARCHITECTURE.md).

@@ -115,6 +115,11 @@ constexpr DimensionSpec kDimensions[] = {
      "points of the ring tables' viscosity table"},
     {"ring_evaporation_points", DimensionSource::kLength, "/ring/evaporation_ln_m_per_s", 0, 0, 2,
      "points of the ring tables' evaporation table"},
+    // ---- since 1.2
+    {"bore_grid_angles", DimensionSource::kLength, "/sapphire/drive/bore_theta_rad", 0, 0, 1,
+     "angles of the bore temperature grid"},
+    {"bore_grid_rows", DimensionSource::kLength, "/sapphire/drive/bore_z_m", 0, 0, 1,
+     "axial positions of the bore temperature grid"},
 };
 
 constexpr DatasetSpec kDatasets[] = {
@@ -536,6 +541,36 @@ constexpr DatasetSpec kDatasets[] = {
      .min_value = 0,
      .max_value = 1,
      .since_minor = 1},
+    // since 1.2: where the loop reads the bore temperature the ring sees (the film
+    // temperature at each node and the bore cells' evaporation temperature): node outputs of
+    // the reduced model on the inner bore surface, a full angle x row grid.
+    {.path = "/sapphire/drive/bore_theta_rad",
+     .shape = shape(dim("bore_grid_angles")),
+     .units = "rad",
+     .description = "angles of the bore temperature grid from the thrust side, [0, 2 pi); "
+                    "periodic (interpolated across 2 pi)",
+     .min_value = 0,
+     .max_value = kTwoPi,
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 2},
+    {.path = "/sapphire/drive/bore_z_m",
+     .shape = shape(dim("bore_grid_rows")),
+     .units = "m",
+     .description = "axial positions of the bore temperature grid rows, mesh z (deck z - "
+                    "mesh_z_offset_m); held at the end rows outside",
+     .is_axis = true,
+     .extrapolation = Extrapolation::kClamp,
+     .since_minor = 2},
+    {.path = "/sapphire/drive/bore_node",
+     .type = ET::kInt32,
+     .rank = 2,
+     .shape = shape(dim("bore_grid_rows"), dim("bore_grid_angles")),
+     .units = "1",
+     .description = "rows x angles, row-major: node output (index into node_output) at each "
+                    "grid point",
+     .index_into = "node_count",
+     .since_minor = 2},
 
     // ---- /ring (since 1.1): models::RingTablesView (ring_tables.hpp), from
     //      offline::generate_ring_tables; the estimator's ring data below.

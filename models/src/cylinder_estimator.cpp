@@ -167,8 +167,7 @@ double CylinderEstimator::bore_temperature_K(double theta_rad, double z_m) const
 CylinderStatus CylinderEstimator::step(const CylinderEstimatorInputs& in) noexcept {
   CylinderStatus out = last_;
   out.thermal_committed = false;
-  if (!ok() || n_ == 0 || !std::isfinite(in.ring.time_step_s) ||
-      std::abs(in.ring.time_step_s - c_.loop_step_s) > 1e-9 * c_.loop_step_s ||
+  if (!ok() || n_ == 0 || !(in.ring.time_step_s > 0.0 && in.ring.time_step_s <= 0.1) ||
       !std::isfinite(in.ring.crank_deg) || !std::isfinite(in.ring.speed_rpm) ||
       (!in.measured_film_temperature_K.empty() &&
        in.measured_film_temperature_K.size() != static_cast<std::size_t>(n_))) {

@@ -634,6 +634,12 @@ void check_loop(Checker& ck, const LoopConfig& l) {
   }
   ck.range("loop.histogram_bin_s", l.histogram_bin_s, 1e-8, 1e-4, "s");
   ck.range("loop.histogram_bins", l.histogram_bins, 10, 1000000);
+  const double step = std::clamp(l.step_period_s, 50e-6, 1e-3);
+  ck.range("loop.telemetry_period_s", l.telemetry_period_s, step, 10.0, "s");
+  ck.range("loop.status_period_s", l.status_period_s, step, 10.0, "s");
+  ck.range("loop.health_period_s", l.health_period_s, step, 60.0, "s");
+  ck.range("loop.rt_priority", l.rt_priority, 1, 99);
+  ck.range("loop.cpu", l.cpu, -1, 1023);
 }
 
 // One guarded quantity as validate() sees it: its key, direction, range and unit.

@@ -232,6 +232,16 @@ void add_drive(Contents& c, const SapphireDrive& d, int zone_count) {
   c.i32("/sapphire/drive/pattern_input", d.pattern_input ? 1 : 0);
   c.f64("/sapphire/drive/pattern_design_W_per_m2", d.pattern_design_W_per_m2);
   c.f64("/sapphire/drive/friction_to_bore_fraction", d.friction_to_bore_fraction);
+  if (d.bore_node.size() != d.bore_theta_rad.size() * d.bore_z_m.size() || d.bore_node.empty()) {
+    bad("sapphire drive: bore temperature grid of " + std::to_string(d.bore_node.size()) +
+        " nodes for " + std::to_string(d.bore_z_m.size()) + " rows x " +
+        std::to_string(d.bore_theta_rad.size()) + " angles (set_bore_temperature_grid)");
+  }
+  c.f64("/sapphire/drive/bore_theta_rad", std::span<const double>(d.bore_theta_rad));
+  c.f64("/sapphire/drive/bore_z_m", std::span<const double>(d.bore_z_m));
+  c.i32("/sapphire/drive/bore_node",
+        std::vector<std::int32_t>(d.bore_node.begin(), d.bore_node.end()),
+        {d.bore_z_m.size(), d.bore_theta_rad.size()});
 }
 
 void add_ring_constants(Contents& c, const models::RingTables& t) {
@@ -604,9 +614,47 @@ std::string utc_now_iso8601() {
   return buf;
 }
 
-SapphireDrive sapphire_drive(const BoreZoneLayout& zones, double length_m,
-                             double friction_to_bore_fraction) {
+void set_bore_temperature_grid(SapphireDrive& d, const CylinderThermalFe& fe,
+                               const ThermalRom& rom) {
+  const auto& g = fe.geometry();
+  // FE node → (angle index, row index) for the inner surface (k_r = 0).
+  std::map<int, std::pair<int, int>> inner;
+  for (int j = 0; j <= g.n_z; ++j) {
+    for (int i = 0; i < g.n_theta; ++i) inner[fe.node_index(i, j, 0)] = {i, j};
+  }
+  std::map<int, std::map<int, int>> by_row;  // row → angle → node output
+  for (std::size_t k = 0; k < rom.node_output_fe_node.size(); ++k) {
+    const auto it = inner.find(rom.node_output_fe_node[k]);
+    if (it != inner.end()) by_row[it->second.second][it->second.first] = static_cast<int>(k);
+  }
+  if (by_row.empty()) {
+    throw std::invalid_argument(
+        "bore temperature grid: the reduced model has no node output "
+        "on the inner bore surface");
+  }
+  d.bore_theta_rad.clear();
+  d.bore_z_m.clear();
+  d.bore_node.clear();
+  const std::map<int, int>& first = by_row.begin()->second;
+  for (const auto& [i, k] : first) d.bore_theta_rad.push_back(fe.node_theta_rad(i));
+  for (const auto& [j, row] : by_row) {
+    if (row.size() != first.size() ||
+        !std::equal(row.begin(), row.end(), first.begin(),
+                    [](const auto& a, const auto& b) { return a.first == b.first; })) {
+      throw std::invalid_argument(
+          "bore temperature grid: row " + std::to_string(j) + " has " + std::to_string(row.size()) +
+          " node outputs at other angles than row " + std::to_string(by_row.begin()->first) + " (" +
+          std::to_string(first.size()) + "): not a full grid");
+    }
+    d.bore_z_m.push_back(fe.node_z_m(j));
+    for (const auto& [i, k] : row) d.bore_node.push_back(k);
+  }
+}
+
+SapphireDrive sapphire_drive(const BoreZoneLayout& zones, const CylinderThermalFe& fe,
+                             const ThermalRom& rom, double friction_to_bore_fraction) {
   SapphireDrive d;
+  const double length_m = fe.geometry().length_m;
   d.zones_around = zones.n_theta;
   d.zones_axial = zones.n_z;
   d.theta_start_rad = zones.theta_start_rad;
@@ -616,12 +664,13 @@ SapphireDrive sapphire_drive(const BoreZoneLayout& zones, double length_m,
   d.pattern_input = !zones.pattern_W_per_m2.empty();
   d.pattern_design_W_per_m2 = pattern_scale_W_per_m2(zones);
   d.friction_to_bore_fraction = friction_to_bore_fraction;
+  set_bore_temperature_grid(d, fe, rom);
   return d;
 }
 
 SapphireDrive sapphire_drive(const models::EngineConfig& cfg, const SapphireModel& m) {
-  SapphireDrive d = sapphire_drive(m.setup.zones, m.setup.geometry.length_m,
-                                   cfg.sapphire.friction_to_bore_fraction);
+  SapphireDrive d =
+      sapphire_drive(m.setup.zones, *m.fe, m.rom, cfg.sapphire.friction_to_bore_fraction);
   d.mesh_z_offset_m = cfg.sapphire.top_end_z_m;
   // The value the model itself applies at the design point (build_sapphire_model).
   if (d.pattern_input && m.gas_zone_flux_W_per_m2.size() > 0) {

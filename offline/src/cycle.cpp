@@ -10,6 +10,7 @@
 #include <string>
 
 #include "ringguard/models/bore_film.hpp"
+#include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/evaporation.hpp"
 #include "ringguard/models/kinematics.hpp"
 #include "ringguard/models/ring_section.hpp"
@@ -65,25 +66,6 @@ ConfiguredRing configured_ring(const models::EngineConfig& cfg) {
   const Eigen::MatrixXd proj = bending_projector(n);
   Eigen::MatrixXd cmat = proj * fe.compliance() * proj;
   return ConfiguredRing{fe, p_e, std::move(cmat)};
-}
-
-double cylinder_pressure_Pa(const models::EngineConfig& c, double crank_deg) {
-  const double th = std::fmod(std::fmod(crank_deg, 720.0) + 720.0, 720.0);
-  const auto& op = c.operating;
-  if (op.pressure_model == models::CylinderPressureModel::kTable) {
-    return op.cylinder_pressure_Pa.at(th);
-  }
-  // Motored, ideal: intake stroke at intake pressure, closed valves from BDC (180°) to BDC
-  // (540°) polytropic pV^n = const, exhaust stroke at ambient.
-  if (th < 180.0) return op.intake_pressure_Pa;
-  if (th >= 540.0) return op.ambient_pressure_Pa;
-  const auto g = crank(c);
-  const double area = 0.25 * kPi * c.geometry.bore_m * c.geometry.bore_m;
-  const double v_d = area * models::stroke_m(g);
-  const double v_c = v_d / (c.geometry.compression_ratio - 1.0);
-  const double v_bdc = v_c + v_d;
-  const double v = v_c + area * models::piston_motion(g, th, 0.0).position_m;
-  return op.intake_pressure_Pa * std::pow(v_bdc / v, op.polytropic_index);
 }
 
 CycleResult run_cycles(const models::EngineConfig& cfg,
@@ -262,7 +244,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
       const auto pm = models::piston_motion(g, theta, omega);
       const double v = pm.velocity_m_per_s;
       const double z = z_tdc + pm.position_m;
-      const double p_cyl = cylinder_pressure_Pa(cfg, theta);
+      const double p_cyl = models::modelled_cylinder_pressure_Pa(cfg, theta);
       const double gauge = std::max(p_cyl - op.ambient_pressure_Pa, 0.0);
       const double p_back =
           op.back_pressure_Pa.empty()

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/kinematics.hpp"
 #include "ringguard/offline/cycle.hpp"
 
@@ -130,11 +131,8 @@ ValidationReport validate_estimator(
         for (int j = 1; j <= sub; ++j) {
           // Sub-steps end on the full solve's angle s·Δθ, where the outputs are compared.
           const double th = s * dtheta - static_cast<double>(sub - j) * dtheta / sub;
-          const double p_cyl = cylinder_pressure_Pa(cfg, th);
-          const double gauge = std::max(p_cyl - op.ambient_pressure_Pa, 0.0);
-          const double p_back = op.back_pressure_Pa.empty()
-                                    ? op.ambient_pressure_Pa + op.back_pressure_factor * gauge
-                                    : std::max(op.back_pressure_Pa.at(th), op.ambient_pressure_Pa);
+          const double p_cyl = models::modelled_cylinder_pressure_Pa(cfg, th);
+          const double p_back = models::ring_back_pressure_Pa(op, p_cyl, th);
           const auto pm = models::piston_motion(g, th, omega);
           const double z = data.geometry.top_ring_tdc_z_m + pm.position_m;
           for (int i = 0; i < n; ++i) {

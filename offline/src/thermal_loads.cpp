@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/kinematics.hpp"
 
 namespace ringguard::offline {
@@ -94,7 +95,7 @@ struct Charge {
 };
 
 Charge charge(const models::EngineConfig& cfg) {
-  const double p0 = cylinder_pressure_Pa(cfg, kIntakeClose_deg);
+  const double p0 = models::modelled_cylinder_pressure_Pa(cfg, kIntakeClose_deg);
   const double v0 = cylinder_volume_m3(cfg, kIntakeClose_deg);
   const double t_in = cfg.sapphire.intake_temperature_K;
   return {p0 * v0 / (kAirGasConstant_J_per_kgK * t_in), t_in};
@@ -106,7 +107,7 @@ GasState state_at(const models::EngineConfig& cfg, const Charge& ch, double c_m,
   const double th = wrap_cycle_deg(crank_deg);
   g.valves_closed = th >= kIntakeClose_deg && th < kExhaustOpen_deg;
   g.volume_m3 = cylinder_volume_m3(cfg, th);
-  g.pressure_Pa = cylinder_pressure_Pa(cfg, th);
+  g.pressure_Pa = models::modelled_cylinder_pressure_Pa(cfg, th);
   g.temperature_K = g.valves_closed ? g.pressure_Pa * g.volume_m3 /
                                           (ch.trapped_mass_kg * kAirGasConstant_J_per_kgK)
                                     : ch.intake_temperature_K;

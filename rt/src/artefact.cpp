@@ -13,6 +13,7 @@
 #include <cstring>
 #include <exception>
 #include <new>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 
@@ -723,6 +724,15 @@ struct ArtefactBuilder {
     d.pattern_input = i32("/sapphire/drive/pattern_input") != 0;
     d.pattern_design_W_per_m2 = f64("/sapphire/drive/pattern_design_W_per_m2");
     d.friction_to_bore_fraction = f64("/sapphire/drive/friction_to_bore_fraction");
+    d.bore_theta_rad = get("/sapphire/drive/bore_theta_rad").f64;
+    d.bore_z_m = get("/sapphire/drive/bore_z_m").f64;
+    d.bore_node = get("/sapphire/drive/bore_node").i32;
+    if (!(d.bore_theta_rad.back() < 2.0 * std::numbers::pi)) {
+      return fail(ArtefactError::kOutOfRange,
+                  "/sapphire/drive/bore_theta_rad: the last angle " +
+                      short_num(d.bore_theta_rad.back()) +
+                      " rad is not below 2 pi (the grid is periodic: 0 and 2 pi are one angle)");
+    }
     if (d.input_count() != v.zone_count || !(d.z_max_m > d.z_min_m)) {
       return fail(ArtefactError::kInvalidModel,
                   "/sapphire/drive: " + std::to_string(d.zones_around) + " x " +
@@ -1043,7 +1053,11 @@ std::string artefact_summary_text(const Artefact& a) {
            (dr.pattern_input
                 ? ", gas pattern input at " + short_num(dr.pattern_design_W_per_m2) + " W/m^2"
                 : std::string()) +
-           ", friction to bore " + short_num(dr.friction_to_bore_fraction));
+           ", friction to bore " + short_num(dr.friction_to_bore_fraction) +
+           "; bore temperature grid " + std::to_string(dr.bore_theta_rad.size()) + " angles x " +
+           std::to_string(dr.bore_z_m.size()) + " rows over mesh z " +
+           short_num(dr.bore_z_m.front() * 1e3) + " .. " + short_num(dr.bore_z_m.back() * 1e3) +
+           " mm");
   t += "  datasets (" + std::to_string(a.datasets().size()) + "):\n";
   for (const auto& nd : a.datasets()) {
     t += "    " + nd.path + "  " + models::to_string(nd.values.type) + " " +
@@ -1118,13 +1132,15 @@ std::string artefact_summary_json(const Artefact& a) {
                  std::to_string(a.ring_estimator_data().geometry.nodes) + ", \"distorted_bore\": " +
                  (a.ring_estimator_data().distortion_m.empty() ? "false" : "true") + "}");
   const auto& dr = a.sapphire_drive();
-  kv("sapphire_drive",
-     "{\"zones_around\": " + std::to_string(dr.zones_around) + ", \"zones_axial\": " +
-         std::to_string(dr.zones_axial) + ", \"z_min_m\": " + num(dr.z_min_m) +
-         ", \"z_max_m\": " + num(dr.z_max_m) + ", \"mesh_z_offset_m\": " + num(dr.mesh_z_offset_m) +
-         ", \"pattern_input\": " + (dr.pattern_input ? "true" : "false") +
-         ", \"pattern_design_W_per_m2\": " + num(dr.pattern_design_W_per_m2) +
-         ", \"friction_to_bore_fraction\": " + num(dr.friction_to_bore_fraction) + "}");
+  kv("sapphire_drive", "{\"zones_around\": " + std::to_string(dr.zones_around) +
+                           ", \"zones_axial\": " + std::to_string(dr.zones_axial) +
+                           ", \"z_min_m\": " + num(dr.z_min_m) + ", \"z_max_m\": " +
+                           num(dr.z_max_m) + ", \"mesh_z_offset_m\": " + num(dr.mesh_z_offset_m) +
+                           ", \"pattern_input\": " + (dr.pattern_input ? "true" : "false") +
+                           ", \"pattern_design_W_per_m2\": " + num(dr.pattern_design_W_per_m2) +
+                           ", \"friction_to_bore_fraction\": " + num(dr.friction_to_bore_fraction) +
+                           ", \"bore_grid_angles\": " + std::to_string(dr.bore_theta_rad.size()) +
+                           ", \"bore_grid_rows\": " + std::to_string(dr.bore_z_m.size()) + "}");
   std::string ign = "[";
   for (std::size_t k = 0; k < i.ignored_datasets.size(); ++k) {
     ign += (k > 0 ? ", " : "") + json_escape(i.ignored_datasets[k]);

@@ -42,3 +42,12 @@ target_include_directories(ringguard_bench_cylinder_estimator PRIVATE
 target_compile_definitions(ringguard_bench_cylinder_estimator PRIVATE
                            RINGGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ringguard_warnings(ringguard_bench_cylinder_estimator)
+
+# The real-time loop on the wall clock (issue 7): step compute time and wake-up latency at the
+# configured period and SCHED_FIFO priority, next to cyclictest (rt-tests) at the same. A
+# plain program; needs an artefact (its header says how to make one).
+add_executable(ringguard_bench_loop_latency bench_loop_latency.cpp)
+target_link_libraries(ringguard_bench_loop_latency PRIVATE ringguard::rt ringguard::config)
+target_compile_definitions(ringguard_bench_loop_latency PRIVATE
+                           RINGGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+ringguard_warnings(ringguard_bench_loop_latency)

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/ring_estimator.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/ring_tables.hpp"
@@ -57,7 +58,8 @@ void run(benchmark::State& state, bool coupled) {
   const double dtheta = 6.0 * in.speed_rpm * in.time_step_s;
   const int steps_per_cycle = static_cast<int>(720.0 / dtheta + 0.5);
   std::vector<double> p_cyl(steps_per_cycle);
-  for (int k = 0; k < steps_per_cycle; ++k) p_cyl[k] = o::cylinder_pressure_Pa(r.cfg, k * dtheta);
+  for (int k = 0; k < steps_per_cycle; ++k)
+    p_cyl[k] = m::modelled_cylinder_pressure_Pa(r.cfg, k * dtheta);
   // Warm up: three cycles so the bore film carries its periodic state.
   long k = 0;
   auto one = [&]() {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
+#include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/engine_config.hpp"
 #include "ringguard/models/ring_estimator.hpp"
 #include "ringguard/offline/cycle.hpp"
@@ -50,7 +51,8 @@ struct CycleDrive {
     in.speed_rpm = 1500.0;
     dtheta = 6.0 * in.speed_rpm * in.time_step_s;
     const int n = static_cast<int>(720.0 / dtheta + 0.5);
-    for (int j = 0; j < n; ++j) p_cyl.push_back(offline::cylinder_pressure_Pa(cfg, j * dtheta));
+    for (int j = 0; j < n; ++j)
+      p_cyl.push_back(models::modelled_cylinder_pressure_Pa(cfg, j * dtheta));
   }
   const models::RingEstimatorInputs& next() {
     const auto j = static_cast<std::size_t>(k % static_cast<long>(p_cyl.size()));

@@ -28,3 +28,8 @@ add_test(NAME cli.tables
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_tables.py $<TARGET_FILE:ringguard>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.tables PROPERTIES LABELS integration)
+# Change indication (issue 7): the committed session replayed, outputs equal to the goldens.
+add_test(NAME cli.change_indication
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_change_indication.py $<TARGET_FILE:ringguard>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.change_indication PROPERTIES LABELS integration)

@@ -120,7 +120,7 @@ with tempfile.TemporaryDirectory() as tmp:
     # inspect, text and JSON, against h5py.
     p = run("inspect", a)
     check(p.returncode == 0, "inspect exit %d: %s" % (p.returncode, p.stderr))
-    for want in ("schema            ringguard.artefact 1.1", "config_hash       " + s["config_hash"],
+    for want in ("schema            ringguard.artefact 1.2", "config_hash       " + s["config_hash"],
                  "ring upstroke     X 8", "/ring/upstroke/values  float32 [8, 4, 4, 5, 4]  [1]  "
                  "10240 B", "every check of the daemon's loader passed", "sapphire drive"):
         check(want in p.stdout, "inspect text shows %r" % want)
@@ -129,7 +129,7 @@ with tempfile.TemporaryDirectory() as tmp:
     j = json.loads(p.stdout)
     check(j["ok"] is True, "inspect --json ok")
     art = j["artefact"]
-    check(art["schema_version"] == "1.1" and art["config_hash"] == s["config_hash"], "json header")
+    check(art["schema_version"] == "1.2" and art["config_hash"] == s["config_hash"], "json header")
     check(art["created_utc"] == root_attrs(a)["created_utc"], "json creation time")
     check(art["file_bytes"] == os.path.getsize(a), "json file size")
     listed = {d["path"]: d for d in art["datasets"]}

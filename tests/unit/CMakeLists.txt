@@ -80,6 +80,10 @@ ringguard_test(NAME test_artefact LABELS unit ONE_PROCESS
 target_include_directories(test_artefact PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(test_artefact PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 # Sharded ring tables and `tables merge` against the unsharded generator and writer.
+# The real-time loop and replay on a small real artefact (issue 7).
+ringguard_test(NAME test_loop LABELS unit ONE_PROCESS
+  SOURCES test_loop.cpp
+  LIBS ringguard::rt ringguard::offline)
 ringguard_test(NAME test_artefact_shards LABELS unit ONE_PROCESS
   SOURCES test_artefact_shards.cpp
   LIBS ringguard::rt ringguard::offline)

@@ -73,7 +73,7 @@ inline SapphireFixture build_sapphire() {
   zones.n_z = 2;
   f.rom = offline::build_thermal_rom_with_order(fe, zones, outs, opt, 8);
   f.online = std::make_unique<offline::ThermalRomOnline>(f.rom);
-  f.drive = offline::sapphire_drive(zones, g.length_m, 0.45);
+  f.drive = offline::sapphire_drive(zones, fe, f.rom, 0.45);
   return f;
 }
 

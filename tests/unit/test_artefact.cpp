@@ -365,8 +365,8 @@ TEST(ArtefactSchema, EveryReferenceResolves) {
   const models::ArtefactSchema& s = models::artefact_schema();
   EXPECT_EQ(s.name, "ringguard.artefact");
   EXPECT_EQ(s.version.major, 1);
-  EXPECT_EQ(s.version.minor, 1);
-  EXPECT_EQ(models::required_minor(s), 1);
+  EXPECT_EQ(s.version.minor, 2);
+  EXPECT_EQ(models::required_minor(s), 2);
   for (const auto& d : s.dimensions) {
     if (d.source == models::DimensionSource::kFixed) continue;
     const models::DatasetSpec* src = models::find_dataset(s, d.dataset);
@@ -694,20 +694,29 @@ TEST_F(ArtefactTest, RejectsMissingDataset) {
 TEST_F(ArtefactTest, RejectsNewerMajorVersion) {
   const std::string p = copy("newer.h5");
   set_root_attribute(p, "schema_version", "2.0");
-  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooNew, {"2.0", "1.1"});
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooNew, {"2.0", "1.2"});
 }
 
 TEST_F(ArtefactTest, RejectsOlderMajorVersion) {
   const std::string p = copy("older.h5");
   set_root_attribute(p, "schema_version", "0.9");
-  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"0.9", "1.1"});
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"0.9", "1.2"});
 }
 
-TEST_F(ArtefactTest, RejectsOlderMinorWithoutTheRingTables) {
-  // A 1.0 file (no /ring): this loader needs 1.1, the minor that added the ring tables.
+TEST_F(ArtefactTest, RejectsOlderMinorWithoutTheBoreGrid) {
+  // A 1.1 file (no bore temperature grid): this loader needs 1.2, the minor that added it.
   const std::string p = copy("older_minor.h5");
-  set_root_attribute(p, "schema_version", "1.0");
-  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"1.0", "1.1"});
+  set_root_attribute(p, "schema_version", "1.1");
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kSchemaTooOld, {"1.1", "1.2"});
+}
+
+TEST_F(ArtefactTest, RejectsBoreGridAngleAtTwoPi) {
+  // 2π is the first angle again: the schema's range admits it, the loader names it.
+  const std::string p = copy("bore_grid_2pi.h5");
+  write_value(p, "/sapphire/drive/bore_theta_rad", 7, 2.0 * std::numbers::pi);
+  restamp(p);
+  expect_refused(rt::load_artefact(p, kHash), ArtefactError::kOutOfRange,
+                 {"/sapphire/drive/bore_theta_rad", "2 pi"});
 }
 
 TEST_F(ArtefactTest, AcceptsNewerMinorAndIgnoresItsExtraDataset) {
@@ -940,6 +949,23 @@ TEST_F(ArtefactTest, RingEstimatorFromLoadedArtefactIsBitIdentical) {
   EXPECT_EQ(dr.zone_of(0.1, 0.01), 0);
   EXPECT_EQ(dr.zone_of(0.1 + std::numbers::pi, 0.09), 3);
   EXPECT_EQ(dr.zone_of(0.1, 0.2), -1);
+  // The bore temperature grid: the fixture's monitoring outputs cover the whole inner surface
+  // of its 8 x 4 x 2 mesh, so 8 angles 2 pi i / 8 and 5 rows 0.025 j apart, and each grid
+  // point's node output sits on the FE node (i, j, k_r = 0) of a mesh rebuilt here.
+  ASSERT_EQ(dr.bore_theta_rad.size(), 8U);
+  ASSERT_EQ(dr.bore_z_m.size(), 5U);
+  ASSERT_EQ(dr.bore_node.size(), 40U);
+  const offline::CylinderThermalFe mesh({0.0455, 0.0555, 0.1, 8, 4, 2},
+                                        offline::sapphire_material(), offline::ThermalBcs{});
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_NEAR(dr.bore_z_m[static_cast<std::size_t>(j)], 0.025 * j, 1e-15);
+    for (int i = 0; i < 8; ++i) {
+      EXPECT_NEAR(dr.bore_theta_rad[static_cast<std::size_t>(i)], std::numbers::pi * i / 4, 1e-15);
+      const int k = dr.bore_node[static_cast<std::size_t>(j * 8 + i)];
+      EXPECT_EQ(a.sapphire().node_fe_index[static_cast<std::size_t>(k)], mesh.node_index(i, j, 0))
+          << i << ", " << j;
+    }
+  }
 
   // Two estimators, one on the in-memory tables and data, one on the loaded memory, stepped
   // alike over 2.5 cycles at 1500 rpm with a firing-like pressure: bit-identical outputs.

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -359,8 +360,10 @@ TEST(CylinderEstimator, RejectsABadCouplingAndBadInput) {
   ASSERT_TRUE(cyl.ok());
   Drive drive(r.cfg);
   ci.ring = drive.next();
-  ci.ring.time_step_s = 2e-4;
-  EXPECT_EQ(cyl.step(ci).ring, m::EstimatorStatus::kInvalidInput);
+  for (const double dt : {0.0, -1e-4, 0.2, std::numeric_limits<double>::quiet_NaN()}) {
+    ci.ring.time_step_s = dt;
+    EXPECT_EQ(cyl.step(ci).ring, m::EstimatorStatus::kInvalidInput) << dt;
+  }
   ci.ring.time_step_s = 1e-4;
   std::vector<double> short_t(3, 340.0);
   ci.measured_film_temperature_K = short_t;

@@ -795,6 +795,12 @@ overrun_window_steps = 50
 overrun_level = "shutdown"
 histogram_bin_s = 2e-6
 histogram_bins = 500
+telemetry_period_s = 0.02
+status_period_s = 0.5
+health_period_s = 2.0
+rt_priority = 60
+cpu = 1
+lock_memory = false
 
 [guard]
 invalid_input_level = "shutdown"
@@ -823,6 +829,12 @@ stale_after_s = 3.0
   EXPECT_EQ(c.loop.overrun_window_steps, 50);
   EXPECT_EQ(c.loop.overrun_level, ringguard::models::GuardLevel::kShutdown);
   EXPECT_EQ(c.loop.histogram_bins, 500);
+  EXPECT_EQ(c.loop.telemetry_period_s, 0.02);
+  EXPECT_EQ(c.loop.status_period_s, 0.5);
+  EXPECT_EQ(c.loop.health_period_s, 2.0);
+  EXPECT_EQ(c.loop.rt_priority, 60);
+  EXPECT_EQ(c.loop.cpu, 1);
+  EXPECT_FALSE(c.loop.lock_memory);
   EXPECT_EQ(c.guard.invalid_input_level, ringguard::models::GuardLevel::kShutdown);
   const auto& st = c.guard.surface_temperature;
   EXPECT_CLOSE(st.warn.threshold, 393.15, kTight);  // 120 °C
@@ -915,6 +927,8 @@ TEST(Validate, RunSettingsInCode) {
   c.ring.tangential_tension_N = 10.0;
   c.bore.temperature_axial_K = {{0.0}, {350.0}};
   c.loop.overrun_policy = static_cast<ringguard::models::OverrunPolicy>(7);
+  c.loop.telemetry_period_s = 50e-6;  // below the 100 µs step
+  c.loop.cpu = -2;
   c.guard.film_ratio.warn.on_delay_s = -1.0;
   c.inputs.speed.min = 5000.0;                 // above max 3000
   c.inputs.crank_angle.stale_after_s = 50e-6;  // below the 100 µs step
@@ -923,10 +937,11 @@ TEST(Validate, RunSettingsInCode) {
   c.sapphire.ir_zones_around = 30;  // 30 × 10 = 300 > 256 zones
   std::vector<std::string> keys;
   for (const auto& is : ringguard::models::validate(c)) keys.push_back(is.key);
-  EXPECT_EQ(keys, (std::vector<std::string>{
-                      "loop.overrun_policy", "guard.film_ratio.warn.on_delay_s",
-                      "inputs.crank_angle.stale_after_s", "inputs.speed.max",
-                      "inputs.supplied_film.max_rate_per_s", "inputs.ir_zones.mode"}));
+  EXPECT_EQ(keys, (std::vector<std::string>{"loop.overrun_policy", "loop.telemetry_period_s",
+                                            "loop.cpu", "guard.film_ratio.warn.on_delay_s",
+                                            "inputs.crank_angle.stale_after_s", "inputs.speed.max",
+                                            "inputs.supplied_film.max_rate_per_s",
+                                            "inputs.ir_zones.mode"}));
 }
 
 TEST(ConfigHash, CanonicalTextAndFnvVectors) {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "ringguard/models/cylinder_pressure.hpp"
+#include "ringguard/models/engine_config.hpp"
 #include "ringguard/models/kinematics.hpp"
 #include "tolerance.hpp"
 
@@ -132,6 +134,42 @@ TEST(Kinematics, FourStrokeSymmetryAndValidity) {
   EXPECT_FALSE(ringguard::models::is_valid(CrankGeometry{0.05, 0.2, 0.16}));
   EXPECT_FALSE(ringguard::models::is_valid(CrankGeometry{-0.05, 0.2, 0.0}));
   EXPECT_FALSE(ringguard::models::is_valid(CrankGeometry{std::nan(""), 0.2, 0.0}));
+}
+
+// The configured cylinder pressure (models/cylinder_pressure.hpp) against the ideal motored
+// cycle's closed forms: the intake pressure on the intake stroke, p_i ε^n at the compression
+// TDC (V = V_c, no pin offset), ambient on the exhaust stroke; a pressure table is read as
+// itself; the back pressure is ambient + factor × gauge, or its table (not below ambient).
+TEST(CylinderPressure, MotoredCycleClosedFormsAndTables) {
+  ringguard::models::EngineConfig c;
+  c.geometry.pin_offset_m = 0.0;
+  const auto& op = c.operating;
+  const double eps = c.geometry.compression_ratio;
+  EXPECT_EQ(ringguard::models::modelled_cylinder_pressure_Pa(c, 90.0), op.intake_pressure_Pa);
+  EXPECT_EQ(ringguard::models::modelled_cylinder_pressure_Pa(c, 600.0), op.ambient_pressure_Pa);
+  EXPECT_NEAR(ringguard::models::modelled_cylinder_pressure_Pa(c, 360.0),
+              op.intake_pressure_Pa * std::pow(eps, op.polytropic_index),
+              1e-9 * op.intake_pressure_Pa * std::pow(eps, op.polytropic_index));
+  // Wrapped: −360° is 360°, 1080° is 360°.
+  EXPECT_EQ(ringguard::models::modelled_cylinder_pressure_Pa(c, -360.0),
+            ringguard::models::modelled_cylinder_pressure_Pa(c, 360.0));
+  EXPECT_EQ(ringguard::models::modelled_cylinder_pressure_Pa(c, 1080.0),
+            ringguard::models::modelled_cylinder_pressure_Pa(c, 360.0));
+  // Compression is symmetric about TDC in volume: p(360 − x) = p(360 + x) for x < 180.
+  EXPECT_NEAR(ringguard::models::modelled_cylinder_pressure_Pa(c, 300.0),
+              ringguard::models::modelled_cylinder_pressure_Pa(c, 420.0), 1e-6);
+  ringguard::models::EngineConfig t = c;
+  t.operating.pressure_model = ringguard::models::CylinderPressureModel::kTable;
+  t.operating.cylinder_pressure_Pa = {{0.0, 720.0}, {1e5, 8.2e5}};
+  EXPECT_NEAR(ringguard::models::modelled_cylinder_pressure_Pa(t, 360.0), 4.6e5, 1e-6);
+  ringguard::models::OperatingPoint o = c.operating;
+  o.back_pressure_factor = 0.5;
+  EXPECT_NEAR(ringguard::models::ring_back_pressure_Pa(o, o.ambient_pressure_Pa + 2e5, 0.0),
+              o.ambient_pressure_Pa + 1e5, 1e-9);
+  EXPECT_EQ(ringguard::models::ring_back_pressure_Pa(o, 5e4, 0.0), o.ambient_pressure_Pa);
+  o.back_pressure_Pa = {{0.0, 720.0}, {5e4, 3e5}};
+  EXPECT_EQ(ringguard::models::ring_back_pressure_Pa(o, 1e6, 0.0), o.ambient_pressure_Pa);
+  EXPECT_NEAR(ringguard::models::ring_back_pressure_Pa(o, 1e6, 360.0), 1.75e5, 1e-9);
 }
 
 }  // namespace

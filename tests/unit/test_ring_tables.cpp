@@ -16,6 +16,7 @@
 
 #include "no_alloc.hpp"
 #include "ring_test_config.hpp"
+#include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/evaporation.hpp"
 #include "ringguard/models/lubricant.hpp"
 #include "ringguard/models/ring_estimator.hpp"
@@ -353,7 +354,7 @@ TEST(RingEstimator, StableAtOneMillisecondSteps) {
   int bad = 0;
   for (int s = 0; s < 3 * 80; ++s) {
     in.crank_deg = s * deg_per_step;
-    in.cylinder_pressure_Pa = o::cylinder_pressure_Pa(cfg, in.crank_deg);
+    in.cylinder_pressure_Pa = m::modelled_cylinder_pressure_Pa(cfg, in.crank_deg);
     in.back_pressure_Pa = in.cylinder_pressure_Pa;
     const auto st = est.step(in);
     ASSERT_NE(st, m::EstimatorStatus::kInvalidInput);
@@ -392,7 +393,7 @@ TEST(RingEstimator, StepDoesNotAllocate) {
   in.bore_temperature_K = bore_t;
   for (int s = 0; s < 800; ++s) {
     in.crank_deg = s * 0.9;
-    in.cylinder_pressure_Pa = o::cylinder_pressure_Pa(cfg, in.crank_deg);
+    in.cylinder_pressure_Pa = m::modelled_cylinder_pressure_Pa(cfg, in.crank_deg);
     in.back_pressure_Pa = in.cylinder_pressure_Pa;
     in.supplied_film_m = (s / 200) % 2 == 0 ? std::span<const double>() : supply;
     m::EstimatorStatus st{};

@@ -1241,6 +1241,12 @@ void read_loop(Section& s, models::LoopConfig& l) {
   s.choice("overrun_level", l.overrun_level, kGuardLevels);
   s.number("histogram_bin_s", l.histogram_bin_s);
   s.integer("histogram_bins", l.histogram_bins);
+  s.number("telemetry_period_s", l.telemetry_period_s);
+  s.number("status_period_s", l.status_period_s);
+  s.number("health_period_s", l.health_period_s);
+  s.integer("rt_priority", l.rt_priority);
+  s.integer("cpu", l.cpu);
+  s.flag("lock_memory", l.lock_memory);
   s.finish();
 }
 

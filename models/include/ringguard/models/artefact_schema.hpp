@@ -5,13 +5,15 @@
 // loader (rt/artefact.hpp) both run check_datasets() on this data, so a file the writer
 // accepts is one the loader accepts and the rules live in one place.
 //
-// Version major.minor (kArtefactSchemaMajor/Minor, root attribute "schema_version" = "1.1").
+// Version major.minor (kArtefactSchemaMajor/Minor, root attribute "schema_version" = "1.2").
 // 1.0: /engine, /lubricant, /sapphire. 1.1 adds the ring tables (/ring: both faces' tables
 // with their four axes, the asperity, viscosity and evaporation tables of
 // models::RingTablesView and its scalar constants), the estimator's ring data
 // (/ring/estimator: models::RingEstimatorDataView) and what the daemon needs to drive the
 // sapphire model's inputs (/sapphire/drive: the heat-input zone layout and the design-point
 // gas-side pattern input); and the element type float32 and rank 5 for the face values.
+// 1.2 adds the bore temperature grid of /sapphire/drive (bore_theta_rad, bore_z_m, bore_node:
+// where the loop reads the bore temperature the ring sees from the reduced model).
 // A loader refuses a file of another major (newer or older); it accepts any minor ≥
 // required_minor() (the largest since_minor of a required dataset it reads) and ignores
 // datasets it does not know (a newer minor's additions). Minors only add: never change or
@@ -63,7 +65,7 @@ namespace ringguard::models {
 
 inline constexpr std::string_view kArtefactSchemaName = "ringguard.artefact";
 inline constexpr int kArtefactSchemaMajor = 1;
-inline constexpr int kArtefactSchemaMinor = 1;
+inline constexpr int kArtefactSchemaMinor = 2;
 
 struct SchemaVersion {
   int major{0};

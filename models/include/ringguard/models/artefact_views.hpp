@@ -85,6 +85,11 @@ struct SapphireDriveView {
   bool pattern_input{false};
   double pattern_design_W_per_m2{0.0};
   double friction_to_bore_fraction{0.0};  ///< share of the ring friction power into the bore
+  /// The bore temperature grid (since 1.2): angles (rad, increasing in [0, 2π)), rows (mesh
+  /// z, m, increasing) and the node output at each point, [row·angles + angle].
+  std::span<const double> bore_theta_rad;
+  std::span<const double> bore_z_m;
+  std::span<const int> bore_node;
 
   /// Inputs of the model: zones_around·zones_axial (+ 1 with the pattern).
   [[nodiscard]] int input_count() const noexcept {

@@ -70,7 +70,12 @@ struct CylinderCouplingView {
 /// Inputs of one composed step: the ring's, without the temperatures it now gets from the
 /// sapphire model (RingEstimatorInputs::film_temperature_K / bore_temperature_K are ignored).
 struct CylinderEstimatorInputs {
-  RingEstimatorInputs ring;  ///< time_step_s must equal coupling.loop_step_s (1e-9 relative)
+  /// time_step_s: the step's measured Δt (0 < Δt ≤ 0.1 s), for the ring and as the weight of
+  /// its friction heat in the sub-interval mean; the sub-interval itself closes after L calls,
+  /// and the thermal model then advances by its own step_s = L · coupling.loop_step_s (so a
+  /// loop whose steps average the nominal period keeps the thermal clock on time; a skipped
+  /// deadline is not made up).
+  RingEstimatorInputs ring;
   /// Optional N measured film temperatures (K, finite, > 0), e.g. from the IR camera zones:
   /// used for the ring instead of the model's. The model still gets the friction heat.
   std::span<const double> measured_film_temperature_K;

@@ -269,6 +269,19 @@ struct LoopConfig {
   GuardLevel overrun_level{GuardLevel::kAlarm};  ///< loop health level, warn … shutdown
   double histogram_bin_s{1e-6};  ///< latency / compute histogram bin width, 1e-8 … 1e-4 s
   int histogram_bins{2000};      ///< bins (the last one collects overflow), 10 … 1000000
+  /// Telemetry (film, wear, sapphire records) every this long, rounded to whole steps:
+  /// step_period_s … 10 s.
+  double telemetry_period_s{0.01};
+  /// Guard status on every change and at least this often: step_period_s … 10 s.
+  double status_period_s{0.1};
+  /// Loop statistics record this often: step_period_s … 60 s.
+  double health_period_s{1.0};
+  /// The RT thread (ringguardd; replay runs without): SCHED_FIFO priority 1 … 99, the CPU it
+  /// is pinned to (−1: not pinned; 0 … 1023), mlockall of current and future pages. Each is
+  /// tried and reported; one not permitted is a warning, not a failure.
+  int rt_priority{80};
+  int cpu{-1};
+  bool lock_memory{true};
 };
 
 /// One guard level of one quantity. The level's condition holds while the value is beyond

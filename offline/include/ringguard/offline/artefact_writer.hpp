@@ -86,14 +86,26 @@ struct SapphireDrive {
   bool pattern_input{false};
   double pattern_design_W_per_m2{0.0};
   double friction_to_bore_fraction{0.45};
+  /// The bore temperature grid (schema 1.2): the reduced model's node outputs on the inner
+  /// bore surface as a full grid — angles (rad, increasing in [0, 2π)), rows (mesh z, m,
+  /// increasing), node output at [row·angles + angle] (bore_temperature_grid()).
+  std::vector<double> bore_theta_rad;
+  std::vector<double> bore_z_m;
+  std::vector<int> bore_node;
 };
 
 /// The drive of a built sapphire model of cfg (its zones, with the full-length default
 /// resolved; the pattern input's design value = offline::pattern_scale_W_per_m2).
 [[nodiscard]] SapphireDrive sapphire_drive(const models::EngineConfig& cfg, const SapphireModel& m);
-/// The drive of a reduced model built with `zones` directly (tests, studies): mesh z = deck z.
-[[nodiscard]] SapphireDrive sapphire_drive(const BoreZoneLayout& zones, double length_m,
-                                           double friction_to_bore_fraction);
+/// The drive of a reduced model `rom` of `fe` built with `zones` directly (tests, studies):
+/// mesh z = deck z.
+[[nodiscard]] SapphireDrive sapphire_drive(const BoreZoneLayout& zones, const CylinderThermalFe& fe,
+                                           const ThermalRom& rom, double friction_to_bore_fraction);
+/// Fills d.bore_theta_rad / bore_z_m / bore_node from the node outputs of `rom` that lie on
+/// the inner bore surface of `fe` (radial index 0). Throws std::invalid_argument when those
+/// do not form a full grid (every row with the same angles, at least one of each).
+void set_bore_temperature_grid(SapphireDrive& d, const CylinderThermalFe& fe,
+                               const ThermalRom& rom);
 
 /// One dataset's contents, owned, in the file's (C) order.
 struct ArtefactDataset {

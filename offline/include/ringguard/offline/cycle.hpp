@@ -97,7 +97,4 @@ struct ConfiguredRing {
     const models::EngineConfig& cfg,
     const std::function<void(const CycleProgress&)>& progress = {});
 
-/// Cylinder pressure (Pa, absolute) at crank angle θ (deg) for the configured model.
-[[nodiscard]] double cylinder_pressure_Pa(const models::EngineConfig& cfg, double crank_deg);
-
 }  // namespace ringguard::offline

@@ -13,7 +13,7 @@
 //   (Woschni's own paper has 130 with p in bar and T^−0.53; 3.26 = 130·100^−0.8 carries the
 //   bar → kPa change, and −0.55 is Heywood's exponent.) c_m = 2·S·n is the mean piston speed,
 //   S the actual stroke (kinematics.hpp), n in rev/s.
-// Gas state: p(θ) is cylinder_pressure_Pa() of cycle.hpp, V(θ) = V_c + A·s(θ) with the piston
+// Gas state: p(θ) is models::modelled_cylinder_pressure_Pa(), V(θ) = V_c + A·s(θ) with the piston
 // travel s of kinematics.hpp and V_c = A·S/(ε − 1), as the pressure model uses them. The gas
 // temperature is the ideal-gas law with the mass trapped at intake-valve closing (BDC, 180°):
 // m = p(180°)·V(180°)/(R·T_intake), T = p·V/(m·R), while the valves are closed (180° … 540°,
@@ -99,7 +99,7 @@ inline constexpr double kAirGasConstant_J_per_kgK = 287.05;
 struct GasState {
   double crank_deg{0.0};      ///< θ as asked (deg)
   double volume_m3{0.0};      ///< V(θ) (m³)
-  double pressure_Pa{0.0};    ///< cylinder_pressure_Pa(cfg, θ) (Pa, absolute)
+  double pressure_Pa{0.0};    ///< models::modelled_cylinder_pressure_Pa (Pa, absolute)
   double temperature_K{0.0};  ///< ideal gas with the trapped mass, or T_intake in gas exchange
   double htc_W_per_m2K{0.0};  ///< h(θ) (W/(m²·K))
   bool valves_closed{false};  ///< 180° ≤ θ mod 720 < 540°
