@@ -94,6 +94,7 @@ CylinderEstimator::CylinderEstimator(const RingEstimatorModel& ring_model,
     require(k >= 0 && k < thermal_view.node_count, "grid_node index outside the node outputs");
   }
   require(finite_positive(c.loop_step_s), "loop_step_s must be > 0");
+  require(c.camera_period_steps >= 1, "camera_period_steps must be ≥ 1");
   if (!error_.empty()) return;
   const double l = thermal_view.step_s / c.loop_step_s;
   substeps_ = static_cast<int>(std::lround(l));
@@ -128,6 +129,8 @@ CylinderEstimator::CylinderEstimator(const RingEstimatorModel& ring_model,
   flux_.assign(static_cast<std::size_t>(zones_), 0.0);
   film_t_.assign(nn, 0.0);
   bore_t_.assign(nn * static_cast<std::size_t>(cells_), 0.0);
+  cam_k_.assign(static_cast<std::size_t>(thermal_view.camera_count), 0.0);
+  cam_valid_.assign(static_cast<std::size_t>(thermal_view.camera_count), 0);
 }
 
 double CylinderEstimator::bore_temperature_K(double theta_rad, double z_m) const noexcept {
@@ -167,10 +170,13 @@ double CylinderEstimator::bore_temperature_K(double theta_rad, double z_m) const
 CylinderStatus CylinderEstimator::step(const CylinderEstimatorInputs& in) noexcept {
   CylinderStatus out = last_;
   out.thermal_committed = false;
+  out.correction_begun = false;
   if (!ok() || n_ == 0 || !(in.ring.time_step_s > 0.0 && in.ring.time_step_s <= 0.1) ||
       !std::isfinite(in.ring.crank_deg) || !std::isfinite(in.ring.speed_rpm) ||
       (!in.measured_film_temperature_K.empty() &&
-       in.measured_film_temperature_K.size() != static_cast<std::size_t>(n_))) {
+       in.measured_film_temperature_K.size() != static_cast<std::size_t>(n_)) ||
+      in.camera_K.size() != in.camera_valid.size() ||
+      (!in.camera_K.empty() && in.camera_K.size() != cam_k_.size())) {
     out.ring = EstimatorStatus::kInvalidInput;
     return out;
   }
@@ -196,6 +202,11 @@ CylinderStatus CylinderEstimator::step(const CylinderEstimatorInputs& in) noexce
     for (int i = 0; i < n_; ++i) {
       bore_t_[static_cast<std::size_t>(i) * cells_ + k] = bore_temperature_K(i * dphi, zc);
     }
+  }
+  if (!in.camera_K.empty()) {  // hold the newest frame for the next thermal step
+    std::copy(in.camera_K.begin(), in.camera_K.end(), cam_k_.begin());
+    std::copy(in.camera_valid.begin(), in.camera_valid.end(), cam_valid_.begin());
+    cam_held_ = true;
   }
   RingEstimatorInputs ring_in = in.ring;
   ring_in.film_temperature_K = film_t_;
@@ -245,7 +256,17 @@ CylinderStatus CylinderEstimator::step(const CylinderEstimatorInputs& in) noexce
     }
     in_interval_ = 0;
     interval_s_ = 0.0;
-    const SapphireStatus st = thermal_.begin_phased_step(flux_, substeps_);
+    SapphireStatus st = SapphireStatus::kOk;
+    if (cam_held_ && steps_since_correction_ + 1 >= c_.camera_period_steps) {
+      st = thermal_.begin_phased_step(flux_, substeps_, cam_k_, cam_valid_);
+      out.correction_begun = true;
+      out.correction = thermal_.last_correction_status();
+      cam_held_ = false;
+      steps_since_correction_ = 0;
+    } else {
+      st = thermal_.begin_phased_step(flux_, substeps_);
+      ++steps_since_correction_;
+    }
     if (st != SapphireStatus::kOk) out.thermal = st;
   }
   last_ = out;

@@ -905,4 +905,13 @@ std::vector<ConfigIssue> validate(const EngineConfig& c) {
   return issues;
 }
 
+std::string issues_text(const std::vector<ConfigIssue>& issues) {
+  if (issues.empty()) return {};
+  std::string msg = "invalid engine configuration:";
+  for (const auto& is : issues) {
+    msg += "\n  " + is.key + " = " + is.value + " (accepted: " + is.accepted + ")";
+  }
+  return msg;
+}
+
 }  // namespace ringguard::models

@@ -1290,46 +1290,148 @@ void RingSectionSolver::finish(double h, double x1, SectionResult& out,
   } else {
     out.h0_m = u_ > 0.0 ? 2.0 * out.inlet_flux_m2_per_s / u_ : 0.0;
   }
-  // Outlet: the first face after the peak whose downstream node has no pressure.
-  double q_out = 0.0;
-  int rupture = n - 1;
+  // Rupture s_c and the outlet flux q_out, located between nodes so that both move
+  // continuously with the film (a node-wise rupture made film_left jump by up to 45 % between
+  // neighbouring films under half-Sommerfeld, whatever N: the face straddling the zero
+  // crossing mixed the full-film flux with the clipped field's Couette flux).
+  //
+  // The finite-volume fluxes of eq. (5), Couette plus Poiseuille as in eq. (18),
+  //     q_{j+½} = −k_{j+½}(p_{j+1} − p_j)/(12 Δ_j) + U h_e,j+½/2,
+  // obey q_{j+½} = q_{j−½} − ḣ (s_{j+1} − s_{j−1})/2 at every node where eq. (5) holds, i.e. the
+  // flux of the full film is q(s) = q_{j+½} − ḣ (s − s_{j+½}) on face j, continuous from node
+  // to node; without squeeze it is the flux at the pressure peak, U h0/2 (eq. 20). The oil the
+  // full film carries up to its rupture is what it leaves behind (the continuity of eqs.
+  // 21–22 applied at the outlet): q_c = q(s_c), evaluated on the face that contains s_c, and
+  // q_out = q_c unless the film reforms behind the rupture (below).
+  // Rupture, first zero of p downstream of the peak, between the last positive node j and
+  // node j + 1 (p_{j+1} ≤ 0):
+  //  - half-Sommerfeld, eq. (9): the zero of the unclipped field, linear between j and j + 1;
+  //    its flux there still includes the Poiseuille part −k p'/12 > 0 of the falling pressure;
+  //  - Reynolds, eq. (10): p = dp/ds = 0 at s_c, so there the flux is the Couette flux alone,
+  //    q(s_c) = U h_e(s_c)/2 (eq. 20 at the rupture point): s_c is the first zero of
+  //    U h_e(s)/2 − q(s) downstream of node j. The complementarity solve ends the film at a
+  //    node (first order in the cell: the zero may lie a cell beyond it), but the full film's
+  //    flux is second order and h_e(s) is exact, so this s_c is too; with squeeze it sets
+  //    q_out;
+  //  - no zero before the trailing edge (p_trail > 0, or p falling to p_trail = 0 there):
+  //    s_c = b, the flux leaving at the trailing edge;
+  //  - where the zero sits within a cell of an edge held at zero pressure (p_lead = 0 with
+  //    p_1 ≤ 0, or p_trail = 0 with a dip below zero in the last cell), a parabola through three
+  //    nodes places it, so that s_c does not jump by a cell when the zone appears or vanishes.
+  // On the first face (j = 0) no node upstream conserves the flux; there it is the inlet flux
+  // q(x₁) of eval_film, of the cavitated field (sub-ambient film sucks in no oil), so that a
+  // film that ruptures within its first cell leaves what it took in.
+  double q_out = 0.0, q_c = 0.0;              // flux leaving the trailing edge, flux at the rupture
+  double s_c = s_[n - 1], s_ref = s_[n - 1];  // rupture, reformation
   if (film) {
+    int r = n - 1;  // first node at or below zero pressure downstream of the peak
     for (int i = std::max(peak, 1); i < n - 1; ++i) {
       if (p_[i] <= 0.0) {
-        rupture = i;
+        r = i;
         break;
       }
     }
-    const int j = rupture - 1;  // face j = (rupture−1, rupture)
-    const double pa = std::max(p_[j], 0.0);
-    const double pb = std::max(p_[j + 1], 0.0);
-    q_out = -kmid_[j] * (pb - pa) / (12.0 * (s_[j + 1] - s_[j])) + 0.5 * u_ * hemid_[j] -
-            hdot_ * (b_ - 0.5 * (s_[j] + s_[j + 1])) * (rupture == n - 1 ? 1.0 : 0.0);
-    q_out = std::max(q_out, 0.0);
+    const int j = r - 1;  // face j = (j, r) contains s_c; p_j > 0 unless j = 0
+    const double pa = p_[j];
+    const double pb = p_[r];
+    const double d = s_[r] - s_[j];
+    if (pa <= 0.0) {
+      // p_lead = 0 and p_1 ≤ 0: any pressure zone is shorter than the first cell. Its end from
+      // the parabola p = t (A + B t), t = s − s_0, through nodes 0, 1, 2; s_c = x₁ when that
+      // starts falling (A ≤ 0). At p_1 = 0 it is s_1, where the zone of p_1 > 0 ends.
+      s_c = s_[0];
+      if (n > 2) {
+        const double d1 = s_[2] - s_[1];
+        const double bq = (p_[2] / (d + d1) - p_[1] / d) / d1;
+        const double aq = p_[1] / d - bq * d;
+        if (aq > 0.0 && bq < 0.0) s_c += std::min(-aq / bq, d);
+      }
+    } else if (pb > 0.0) {
+      s_c = s_[r];  // r = n − 1 with p_trail > 0: the film runs to the trailing edge
+    } else if (in_->boundary == PressureBoundary::kReynolds) {
+      // eq. (10): the first zero of U h_e(s)/2 − q(s) at or after node j, by bisection in the
+      // cell where it changes sign; none up to the trailing edge: s_c = b.
+      const double q_face = -kmid_[j] * (pb - pa) / (12.0 * d) + 0.5 * u_ * hemid_[j];
+      const double s_face = 0.5 * (s_[j] + s_[r]);
+      const double s2 = sigma_ * sigma_;
+      auto excess = [&](double x) noexcept {
+        const double hx = h + in_->profile.drop_m(downstroke_ ? b_ - x : x);
+        return 0.5 * u_ * (hx - s2 / hx) - (q_face - hdot_ * (x - s_face));
+      };
+      double lo = s_[j];
+      if (excess(lo) >= 0.0) {
+        s_c = lo;
+      } else {
+        for (int i = r; i < n; ++i) {
+          if (excess(s_[i]) < 0.0) {
+            lo = s_[i];
+            continue;
+          }
+          double hi = s_[i];
+          for (int it = 0; it < 50; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (excess(mid) < 0.0 ? lo : hi) = mid;
+          }
+          s_c = 0.5 * (lo + hi);
+          break;
+        }
+      }
+    } else if (r == n - 1 && j >= 1 && in_->boundary == PressureBoundary::kHalfSommerfeld) {
+      // p_trail = 0: the field reaches the trailing edge either falling (s_c = b) or rising
+      // out of a dip below zero just before it, which the last cell alone does not show —
+      // from the parabola p = t (A + B t), t = s − b, through nodes n − 3, n − 2, n − 1, a dip
+      // (A > 0) ends the film at its first zero −A/B; at p_{n−2} = 0 that is s_{n−2}, where
+      // the zone of p_{n−2} ≤ 0 begins.
+      const double d2 = s_[j] - s_[j - 1];
+      const double g1 = -pa / d;
+      const double bq = (g1 + p_[j - 1] / (d + d2)) / d2;
+      const double aq = g1 + bq * d;
+      s_c = aq > 0.0 && bq > 0.0 ? std::max(s_[r] - aq / bq, s_[j]) : s_[r];
+    } else {
+      s_c = s_[j] + d * pa / (pa - pb);  // half-Sommerfeld: the zero of the unclipped field
+    }
+    const double grad = ((j == 0 ? std::max(pb, 0.0) : pb) - pa) / d;  // dp/ds on face j
+    q_c = -kmid_[j] * grad / 12.0 + 0.5 * u_ * hemid_[j] - hdot_ * (s_c - 0.5 * (s_[j] + s_[r]));
+    q_c = std::max(q_c, 0.0);
+    // Reformation: with p_trail > 0 the film fills again where p rises back above zero (the
+    // last zero, linear between nodes) and runs full to the trailing edge. The ruptured zone
+    // carries q_c unchanged (its squeeze moves no oil, only the void); the full film behind it
+    // changes the flux by its own squeeze, so that q_out → q(b) as the zone closes.
+    if (pb <= 0.0) {
+      int k = n - 2;
+      while (k >= r && p_[k] > 0.0) --k;  // the last node at or below zero pressure
+      if (k >= r && p_[k + 1] > 0.0) {
+        s_ref = s_[k] + (s_[k + 1] - s_[k]) * (-p_[k]) / (p_[k + 1] - p_[k]);
+      }
+    }
+    q_out = std::max(q_c - hdot_ * (s_[n - 1] - s_ref), 0.0);
   }
   out.film_left_m = u_ > 0.0 ? q_out / u_ : 0.0;
 
   // Viscous friction over the attached film: the shear on the (flat) bore, τ = μU/h + (h/2)
   // dp/ds, which by the fluid's momentum balance equals the ring's axial load — its surface
   // shear μU/h − (h/2)p' plus the pressure on its crowned face p·dh/ds — and whose integral
-  // times U is the viscous dissipation. In the ruptured zone a partial film of the outlet
-  // flux, fill fraction 2 q_out/(U h) ≤ 1.
+  // times U is the viscous dissipation. Between the rupture s_c and the reformation s_ref a
+  // partial film of the flux q_c, fill fraction 2 q_c/(U h) ≤ 1 (the Couette film of eq. 20
+  // spread over the clearance). Nodal quadrature over the control volumes [s_{i−½}, s_{i+½}],
+  // those holding s_c or s_ref split there, so that the friction too moves continuously with
+  // the rupture and the reformation.
   double f_visc = 0.0;
   if (film && u_ > 0.0) {
     for (int i = 0; i < n; ++i) {
       const int l = std::max(i - 1, 0);
       const int r = std::min(i + 1, n - 1);
-      const double w = 0.5 * (s_[r] - s_[l]);
+      const double cv_lo = 0.5 * (s_[l] + s_[i]);
+      const double cv_hi = 0.5 * (s_[i] + s_[r]);
+      const double w = cv_hi - cv_lo;
+      const double w_partial = std::max(std::min(cv_hi, s_ref) - std::max(cv_lo, s_c), 0.0);
       const double hi = h + in_->profile.drop_m(downstroke_ ? b_ - s_[i] : s_[i]);
-      double tau = mu_ * u_ / hi;
-      if (i >= rupture && i > 0) {
-        tau *= std::min(1.0, 2.0 * q_out / (u_ * hi));
-      } else {
-        const double pl = std::max(p_[l], 0.0);
-        const double pr = std::max(p_[r], 0.0);
-        tau += 0.5 * hi * (pr - pl) / (s_[r] - s_[l]);
-      }
-      f_visc += w * tau;
+      const double couette = mu_ * u_ / hi;
+      const double pl = std::max(p_[l], 0.0);
+      const double pr = std::max(p_[r], 0.0);
+      const double tau_full = couette + 0.5 * hi * (pr - pl) / (s_[r] - s_[l]);
+      const double tau_partial = couette * std::min(1.0, 2.0 * q_c / (u_ * hi));
+      f_visc += (w - w_partial) * tau_full + w_partial * tau_partial;
     }
   }
   out.friction_viscous_N_per_m = f_visc;

@@ -229,6 +229,8 @@ SapphireRiskModel::SapphireRiskModel(const SapphireRomView& view)
   phase_cam_v_.assign(sz(view_.camera_count), 0.0);
   phase_stress_.assign(3 * sz(view_.stress_point_count), 0.0);
   phase_u_.assign(u_.size(), 0.0);
+  corr_z_.assign(r, 0.0);
+  corr_v_.assign(view_.surface_nodes.size(), 0.0);
   // Scratch: the camera zone means of V, the innovations, the pre-correction temperatures.
   innovation_.assign(2 * sz(view_.camera_count) + sz(view_.node_count), 0.0);
   // Exponentially weighted history L⁺ = L + β (T − L), β = 1 − e^(−Δt/τ); on a ramp of
@@ -342,21 +344,25 @@ SapphireStatus SapphireRiskModel::finish_step(bool in_range) noexcept {
 }
 
 // Phased step. Work segments in order, each a matrix–vector product done column range by
-// column range: A_d z, B_d u (into their own sums, added as step() adds them), then the
-// node, camera and stress rows at the new state; the last phase converts, corrects and
-// commits (update_outputs' per-row work on the precomputed products, then finish_step()).
+// column range: the corrected surface-node rows (only with a folded correction), A_d z,
+// B_d u (into their own sums, added as step() adds them), then the node, camera and stress
+// rows at the new state; the last phase converts, corrects and commits (update_outputs'
+// per-row work on the precomputed products, then finish_step()).
 namespace {
-constexpr int kPhaseSegments = 5;
-}
+constexpr int kPhaseSegments = 6;
+constexpr int kSegNewState = 3;  // the first segment at z⁺ (z⁺ is formed on entering it)
+}  // namespace
 
 std::size_t SapphireRiskModel::segment_rows(int seg) const noexcept {
   switch (seg) {
     case 0:
+      return corr_pending_ ? corr_v_.size() : 0;
     case 1:
-      return z_.size();
     case 2:
-      return node_v_.size();
+      return z_.size();
     case 3:
+      return node_v_.size();
+    case 4:
       return cam_t_.size();
     default:
       return stress_.size();
@@ -364,14 +370,42 @@ std::size_t SapphireRiskModel::segment_rows(int seg) const noexcept {
 }
 
 std::size_t SapphireRiskModel::segment_cols(int seg) const noexcept {
-  return seg == 1 ? u_.size() : z_.size();
+  return seg == 2 ? u_.size() : z_.size();
 }
 
-SapphireStatus SapphireRiskModel::begin_phased_step(std::span<const double> zone_flux_W_per_m2,
-                                                    int phases) noexcept {
+SapphireStatus SapphireRiskModel::begin_phased_step(
+    std::span<const double> zone_flux_W_per_m2, int phases, std::span<const double> camera_temps_K,
+    std::span<const std::uint8_t> camera_valid) noexcept {
   if (status_ != SapphireStatus::kOk) return status_;
   if (zone_flux_W_per_m2.size() != sz(view_.zone_count)) return SapphireStatus::kSizeMismatch;
   if (!all_finite(zone_flux_W_per_m2)) return SapphireStatus::kNonFiniteInput;
+  const std::size_t n_cam = sz(view_.camera_count);
+  const bool with_camera = !camera_temps_K.empty() || !camera_valid.empty();
+  if (with_camera && (camera_temps_K.size() != n_cam || camera_valid.size() != n_cam)) {
+    return SapphireStatus::kSizeMismatch;
+  }
+  // The correction of correct(), on a copy of the state: ν from the current camera outputs.
+  corr_pending_ = false;
+  corr_status_ = SapphireStatus::kOk;
+  if (with_camera) {
+    double* nu = innovation_.data() + n_cam;
+    bool non_finite = false;
+    const int used = form_innovation(camera_temps_K, camera_valid, nu, non_finite);
+    if (used == 0) {
+      corr_status_ = non_finite ? SapphireStatus::kNonFiniteInput : SapphireStatus::kNoMeasurement;
+    } else {
+      std::copy(z_.begin(), z_.end(), corr_z_.begin());
+      mat_vec(view_.kalman_gain, z_.size(), std::span<const double>(nu, n_cam), corr_z_.data(),
+              true);
+      if (!all_finite(corr_z_)) {
+        corr_status_ = SapphireStatus::kNonFiniteState;
+      } else {
+        corr_pending_ = true;
+        corr_status_ = non_finite ? SapphireStatus::kNonFiniteInput : SapphireStatus::kOk;
+      }
+    }
+  }
+  std::fill(corr_v_.begin(), corr_v_.end(), 0.0);
   std::copy(u_.begin(), u_.end(), phase_u_.begin());  // the ambient inputs as of now
   std::copy(zone_flux_W_per_m2.begin(), zone_flux_W_per_m2.end(), phase_u_.begin());
   std::fill(phase_z_.begin(), phase_z_.end(), 0.0);
@@ -403,7 +437,7 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
     if (rows == 0 || phase_col_ >= cols) {
       ++phase_seg_;
       phase_col_ = 0;
-      if (phase_seg_ == 2) {  // the new state z⁺ = A_d z + B_d u, as step() forms it
+      if (phase_seg_ == kSegNewState) {  // the new state z⁺ = A_d z + B_d u, as step() forms it
         for (std::size_t j = 0; j < phase_z_.size(); ++j) phase_z_[j] += phase_bu_[j];
         if (!all_finite(phase_z_)) {  // as step(): nothing changes
           phase_pending_ = false;
@@ -416,16 +450,29 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
     const std::size_t want = (target - phase_work_done_ + rows - 1) / rows;
     const std::size_t j1 = std::min(cols, phase_col_ + std::max<std::size_t>(want, 1));
     switch (phase_seg_) {
-      case 0:
-        mat_vec_columns(view_.transition, rows, z_, phase_col_, j1, phase_z_.data());
+      case 0: {  // corrected V at the surface nodes: their rows of node_output · z_c
+        const auto n_rows = sz(view_.node_count);
+        for (std::size_t i = 0; i < rows; ++i) {
+          const auto k = sz(view_.surface_nodes[i]);
+          double sum = corr_v_[i];
+          for (std::size_t j = phase_col_; j < j1; ++j) {
+            sum += corr_z_[j] * view_.node_output[j * n_rows + k];
+          }
+          corr_v_[i] = sum;
+        }
         break;
+      }
       case 1:
-        mat_vec_columns(view_.input, rows, phase_u_, phase_col_, j1, phase_bu_.data());
+        mat_vec_columns(view_.transition, rows, corr_pending_ ? corr_z_ : z_, phase_col_, j1,
+                        phase_z_.data());
         break;
       case 2:
-        mat_vec_columns(view_.node_output, rows, phase_z_, phase_col_, j1, phase_node_v_.data());
+        mat_vec_columns(view_.input, rows, phase_u_, phase_col_, j1, phase_bu_.data());
         break;
       case 3:
+        mat_vec_columns(view_.node_output, rows, phase_z_, phase_col_, j1, phase_node_v_.data());
+        break;
+      case 4:
         mat_vec_columns(view_.camera_output, rows, phase_z_, phase_col_, j1, phase_cam_v_.data());
         break;
       default:
@@ -437,9 +484,9 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
   }
   if (phase_ < phases_) return false;
   // Last phase: commit. The products are complete (the segments ran to their ends).
-  while (phase_seg_ < 2) {  // order-0 corner cases: a segment without work
+  while (phase_seg_ < kSegNewState) {  // order-0 corner cases: a segment without work
     ++phase_seg_;
-    if (phase_seg_ == 2) {
+    if (phase_seg_ == kSegNewState) {
       for (std::size_t j = 0; j < phase_z_.size(); ++j) phase_z_[j] += phase_bu_[j];
       if (!all_finite(phase_z_)) {
         phase_pending_ = false;
@@ -449,10 +496,38 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
     }
   }
   phase_pending_ = false;
+  if (corr_pending_) {
+    // correct(): the heating-rate history moves with the correction's temperature change.
+    bool unused = true;
+    for (std::size_t i = 0; i < history_.size(); ++i) {
+      const auto k = sz(view_.surface_nodes[i]);
+      history_[i] += to_t(view_.reference_temp_K + corr_v_[i], unused) - node_t_[k];
+    }
+    corr_pending_ = false;
+  }
   z_.swap(phase_z_);
   std::copy(phase_u_.begin(), phase_u_.begin() + view_.zone_count, u_.begin());  // as step()
   result = finish_step(update_outputs_from(phase_node_v_, phase_cam_v_, phase_stress_));
   return true;
+}
+
+int SapphireRiskModel::form_innovation(std::span<const double> camera_temps_K,
+                                       std::span<const std::uint8_t> valid, double* nu,
+                                       bool& non_finite) const noexcept {
+  // ν_i = (y_i − ŷ_i)·V'(ŷ_i): the innovation in the transformed variable V of the model.
+  int used = 0;
+  non_finite = false;
+  for (std::size_t i = 0; i < camera_temps_K.size(); ++i) {
+    nu[i] = 0.0;
+    if (valid[i] == 0) continue;
+    if (!std::isfinite(camera_temps_K[i])) {
+      non_finite = true;
+      continue;
+    }
+    nu[i] = (camera_temps_K[i] - cam_t_[i]) * dv_dt(cam_t_[i]);
+    ++used;
+  }
+  return used;
 }
 
 SapphireStatus SapphireRiskModel::correct(std::span<const double> camera_temps_K,
@@ -464,18 +539,8 @@ SapphireStatus SapphireRiskModel::correct(std::span<const double> camera_temps_K
   }
   double* nu = innovation_.data() + n_cam;
   double* t_before = innovation_.data() + 2 * n_cam;
-  int used = 0;
   bool non_finite = false;
-  for (std::size_t i = 0; i < n_cam; ++i) {
-    nu[i] = 0.0;
-    if (valid[i] == 0) continue;
-    if (!std::isfinite(camera_temps_K[i])) {
-      non_finite = true;
-      continue;
-    }
-    nu[i] = (camera_temps_K[i] - cam_t_[i]) * dv_dt(cam_t_[i]);
-    ++used;
-  }
+  const int used = form_innovation(camera_temps_K, valid, nu, non_finite);
   if (used == 0) {
     return non_finite ? SapphireStatus::kNonFiniteInput : SapphireStatus::kNoMeasurement;
   }

@@ -686,11 +686,7 @@ std::vector<ArtefactDataset> artefact_common_datasets(
   {
     const auto issues = models::validate(config);
     if (!issues.empty()) {
-      std::string msg = "invalid engine configuration:";
-      for (const auto& is : issues) {
-        msg += "\n  " + is.key + " = " + is.value + " (accepted: " + is.accepted + ")";
-      }
-      bad(msg);
+      bad(models::issues_text(issues));
     }
   }
   const models::SapphireRomView view = sapphire.view();

@@ -73,11 +73,7 @@ CycleResult run_cycles(const models::EngineConfig& cfg,
   {
     const auto issues = models::validate(cfg);
     if (!issues.empty()) {
-      std::string msg = "invalid engine configuration:";
-      for (const auto& is : issues) {
-        msg += "\n  " + is.key + " = " + is.value + " (accepted: " + is.accepted + ")";
-      }
-      throw std::invalid_argument(msg);
+      throw std::invalid_argument(models::issues_text(issues));
     }
   }
   using Clock = std::chrono::steady_clock;

@@ -65,11 +65,7 @@ void require_non_negative(double v, const char* name, const char* unit) {
 void require_valid(const models::EngineConfig& cfg, bool need_sapphire) {
   const auto issues = models::validate(cfg);
   if (!issues.empty()) {
-    std::string msg = "invalid engine configuration:";
-    for (const auto& is : issues) {
-      msg += "\n  " + is.key + " = " + is.value + " (accepted: " + is.accepted + ")";
-    }
-    fail(msg);
+    fail(models::issues_text(issues));
   }
   if (need_sapphire && !cfg.sapphire.enabled) {
     fail(

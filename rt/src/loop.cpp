@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <new>
+#include <span>
 
 #include "ringguard/models/cylinder_pressure.hpp"
 
@@ -83,11 +84,7 @@ bool Loop::configure(const models::EngineConfig& cfg, const std::string& config_
   error_.clear();
   const auto issues = models::validate(cfg);
   if (!issues.empty()) {
-    std::string msg = "invalid engine configuration:";
-    for (const auto& is : issues) {
-      msg += "\n  " + is.key + " = " + is.value + " (accepted: " + is.accepted + ")";
-    }
-    fail(msg);
+    fail(models::issues_text(issues));
     return false;
   }
   if (!cfg.sapphire.enabled) {
@@ -153,6 +150,13 @@ bool Loop::configure(const models::EngineConfig& cfg, const std::string& config_
     telemetry_q_ = std::make_unique<SpscQueue<Telemetry>>(sizes_.telemetry);
     status_q_ = std::make_unique<SpscQueue<GuardStatus>>(sizes_.status);
     health_q_ = std::make_unique<SpscQueue<HealthRecord>>(sizes_.health);
+    if (ir_zone_count() != 0 && ir_zone_count() != static_cast<std::size_t>(v.camera_count)) {
+      fail("sapphire.ir_zones_around x ir_zones_axial = " + std::to_string(ir_zone_count()) +
+           " IR zones, but the artefact's reduced model has " + std::to_string(v.camera_count) +
+           " camera zones (regenerate the artefact, or set [inputs.ir_zones] mode = \"off\")");
+      return false;
+    }
+    camera_valid_.assign(static_cast<std::size_t>(v.camera_count), 1);
     reader_ = std::make_unique<InputReader>(mailbox_, cfg.inputs, ir_zone_count());
     tracker_ = std::make_unique<CrankTracker>(cfg.inputs.crank_angle);
     guard_ = std::make_unique<Guard>(cfg_, *event_q_);
@@ -182,6 +186,7 @@ models::CylinderCouplingView Loop::coupling() const noexcept {
   c.grid_z_m = grid_z_m_;
   c.grid_node = d.bore_node;
   c.loop_step_s = cfg_.loop.step_period_s;
+  c.camera_period_steps = std::max(artefact_->sapphire_camera_period_steps(), 1);
   return c;
 }
 
@@ -325,7 +330,18 @@ void Loop::step_at(std::int64_t now_ns) noexcept {
       std::fill(supplied_.begin(), supplied_.end(), snap_.supplied_film_m.value);
       in.ring.supplied_film_m = supplied_;
     }
+    const auto ir = static_cast<std::size_t>(Channel::kIrZones);
+    if (snap_.status[ir] == ChannelStatus::kValid && snap_.fresh[ir] &&
+        snap_.ir.count == camera_valid_.size()) {  // a new frame: held for the next thermal step
+      in.camera_K = std::span<const double>(snap_.ir.zone_K.data(), snap_.ir.count);
+      in.camera_valid = camera_valid_;
+      ++counters_.ir_frames;
+    }
     const models::CylinderStatus st = est_->step(in);
+    if (st.correction_begun) {
+      ++counters_.ir_corrections;
+      last_correction_ = st.correction;
+    }
     switch (st.ring) {
       case models::EstimatorStatus::kOk:
         est_status = EstimateStatus::kOk;
@@ -421,6 +437,8 @@ void Loop::step_at(std::int64_t now_ns) noexcept {
     tel_.risk_criterion = static_cast<std::uint8_t>(risk.criterion);
     tel_.risk_node = risk.fe_node;
     tel_.thermal = th.status();
+    tel_.ir_corrections = counters_.ir_corrections;
+    tel_.last_ir_correction = last_correction_;
     tel_.guard_level = level;
     if (!telemetry_q_->try_push(tel_)) ++counters_.telemetry_dropped;
   }

@@ -315,6 +315,71 @@ TEST(CylinderEstimator, ThermalStateEqualsTheModelSteppedWithTheMeanZoneFlux) {
               energy_rel);
 }
 
+// IR frames offered every 7 loop steps, camera_period_steps 3: each correction goes into the
+// first thermal step begun at least 3 thermal steps after the previous one, with the newest
+// frame. A bare model doing correct(frame) then step(mean flux) at those steps has the
+// composed object's state bit for bit at every commit.
+TEST(CylinderEstimator, CameraFramesCorrectTheThermalStepAtTheDesignedPeriod) {
+  Ring& r = ring();
+  Thermal th;
+  const m::RingEstimatorModel model(r.tables.view(), r.data.view());
+  m::CylinderCouplingView cpl = th.coupling(zone_top(model), zone_bottom(model));
+  cpl.camera_period_steps = 3;
+  m::CylinderEstimator cyl(model, th.v, cpl);
+  ASSERT_TRUE(cyl.ok()) << cyl.error();
+  m::SapphireRiskModel bare(th.v);
+  Drive drive(r.cfg);
+  std::vector<double> frame(2, kRef_K);
+  const std::vector<std::uint8_t> valid{1, 1};
+  std::vector<double> held;
+  int since = 0, corrections = 0, commits = 0;
+  std::vector<std::vector<double>> want;
+  for (int s = 0; s < 1200; ++s) {
+    m::CylinderEstimatorInputs ci;
+    ci.ring = drive.next();
+    if (s % 7 == 0) {
+      frame = {kRef_K + 2.0 + 0.01 * s, kRef_K + 1.0 - 0.005 * s};
+      ci.camera_K = frame;
+      ci.camera_valid = valid;
+      held = frame;
+    }
+    const m::CylinderStatus st = cyl.step(ci);
+    ASSERT_NE(st.ring, m::EstimatorStatus::kInvalidInput);
+    if (st.thermal_committed) {
+      ASSERT_LT(static_cast<std::size_t>(commits), want.size());
+      for (std::size_t j = 0; j < want[commits].size(); ++j) {
+        ASSERT_EQ(cyl.thermal().state()[j], want[commits][j]) << "commit " << commits;
+      }
+      ++commits;
+    }
+    if ((s + 1) % 10 == 0) {  // interval closed
+      const std::vector<double> own(cyl.last_zone_flux_W_per_m2().begin(),
+                                    cyl.last_zone_flux_W_per_m2().end());
+      const bool correct_now = !held.empty() && since + 1 >= 3;
+      EXPECT_EQ(st.correction_begun, correct_now) << s;
+      if (correct_now) {
+        EXPECT_EQ(bare.correct(held, valid), st.correction);
+        held.clear();
+        since = 0;
+        ++corrections;
+      } else {
+        ++since;
+      }
+      ASSERT_NE(bare.step(own), m::SapphireStatus::kInvalidView);
+      want.emplace_back(bare.state().begin(), bare.state().end());
+    }
+  }
+  EXPECT_EQ(commits, 119);
+  EXPECT_EQ(corrections, 40);  // every 3rd thermal step (a frame is always held by then)
+  // Mismatched frame sizes are refused without advancing.
+  m::CylinderEstimatorInputs bad;
+  bad.ring = drive.next();
+  const std::vector<double> one{kRef_K};
+  bad.camera_K = one;
+  bad.camera_valid = valid;
+  EXPECT_EQ(cyl.step(bad).ring, m::EstimatorStatus::kInvalidInput);
+}
+
 TEST(CylinderEstimator, StepAllocatesNothing) {
   Ring& r = ring();
   Thermal th;

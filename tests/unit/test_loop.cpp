@@ -13,6 +13,8 @@
 //  - an injected slow step (simulated clock advanced in the step hook) is counted as an
 //    overrun, and N of them in the window escalate loop health to its level;
 //  - a latched SHUTDOWN: reset refused while the cause persists, accepted after;
+//  - IR frames are folded into the sapphire model (corrections counted, the model's camera
+//    zones move towards the frames); an IR zone count other than the artefact's is refused;
 //  - no heap allocation in cycle() over thousands of steps after activate;
 //  - the session-log reader: a good file, and each refusal with its line number.
 #include <gtest/gtest.h>
@@ -71,6 +73,8 @@ Fixture& fixture() {
     x->cfg.sapphire.length_m = 0.1;
     x->cfg.sapphire.top_end_z_m = 0.0;
     x->cfg.loop.telemetry_period_s = x->cfg.loop.step_period_s;
+    x->cfg.sapphire.ir_zones_around = 2;  // the fixture's 2 × 1 camera zones
+    x->cfg.sapphire.ir_zones_axial = 1;
     return x;
   }();
   return *f;
@@ -223,22 +227,9 @@ TEST(Loop, EstimatorGetsTheLoopsInputs) {
   const rt::Artefact& a = loop.artefact();
   const models::RingEstimatorModel model(a.ring_tables(), a.ring_estimator_data());
   ASSERT_TRUE(model.ok());
-  const auto& d = a.sapphire_drive();
-  std::vector<double> z(d.bore_z_m.begin(), d.bore_z_m.end());
-  for (double& x : z) x += d.mesh_z_offset_m;
-  std::vector<double> fixed(static_cast<std::size_t>(a.sapphire().zone_count), 0.0);
-  models::CylinderCouplingView c;
-  c.zone_columns = d.zones_around;
-  c.zone_rows = d.zones_axial;
-  c.zone_theta0_rad = d.theta_start_rad;
-  c.zone_z_top_m = d.mesh_z_offset_m + d.z_min_m;
-  c.zone_z_bottom_m = d.mesh_z_offset_m + d.z_max_m;
-  c.friction_to_bore_fraction = d.friction_to_bore_fraction;
-  c.fixed_zone_flux_W_per_m2 = fixed;
-  c.grid_theta_rad = d.bore_theta_rad;
-  c.grid_z_m = z;
-  c.grid_node = d.bore_node;
-  c.loop_step_s = 1e-4;
+  // With the loop's own coupling (the bore grid it maps is checked in test_artefact): what is
+  // compared here is what the loop feeds each step.
+  const models::CylinderCouplingView c = loop.coupling();
   models::CylinderEstimator direct(model, a.sapphire(), c);
   ASSERT_TRUE(direct.ok()) << direct.error();
   std::size_t compared = 0;
@@ -442,6 +433,51 @@ TEST(Loop, LatchedShutdownResetRefusedWhileTheCausePersists) {
   EXPECT_EQ(run.status.back().last_reset, rt::ResetStatus::kAccepted);
 }
 
+// IR frames 15 K above the model every 10 ms: each is folded into a thermal step (the
+// fixture's camera period is 5 thermal steps of 1 ms < 10 ms), and the model's surface
+// temperature moves up towards them; without frames it stays at the friction-heated level.
+TEST(Loop, IrFramesCorrectTheSapphireModel) {
+  const double t_ref = 340.0;  // the fixture model's reference temperature
+  const auto with_ir = [&](double t, std::string& line) {
+    if (line.find(" crank ") != std::string::npos && std::lround(t * 1e4) % 100 == 0) {
+      std::ostringstream o;
+      o.precision(17);
+      o << line << "\n" << t << " ir " << t_ref + 15.0 << " " << t_ref + 15.0;
+      line = o.str();
+    }
+    return true;
+  };
+  const ReplayRun plain = replay(fixture().cfg, parse(session_text(0.2, 1500.0)));
+  const ReplayRun ir = replay(fixture().cfg, parse(session_text(0.2, 1500.0, with_ir)));
+  ASSERT_FALSE(ir.tel.empty());
+  EXPECT_EQ(plain.tel.back().ir_corrections, 0U);
+  // 21 frames (0, 10, …, 200 ms); the last one arrives after the last thermal step begins.
+  EXPECT_GE(ir.tel.back().ir_corrections, 19U);
+  EXPECT_LE(ir.tel.back().ir_corrections, 21U);
+  EXPECT_EQ(ir.tel.back().last_ir_correction, models::SapphireStatus::kOk);
+  EXPECT_GT(ir.tel.back().surface_temperature_max_K,
+            plain.tel.back().surface_temperature_max_K + 1.0);
+  // The model's own camera zone means end more than half way from the 340 K start to the
+  // frames' 355 K (a steady-state gain takes part of each innovation; the model relaxes
+  // towards its film temperatures in between), never beyond it by much.
+  rt::SimulatedClock clock0;
+  rt::Loop l0(clock0);
+  ASSERT_TRUE(l0.configure(fixture().cfg, kHash, fixture().artefact)) << l0.error();
+  ASSERT_TRUE(
+      rt::replay_session(l0, clock0, parse(session_text(0.2, 1500.0, with_ir)), 0.0, {}).ok);
+  for (const double t : l0.estimator().thermal().camera_temperatures_K()) {
+    EXPECT_GT(t, t_ref + 7.5);
+    EXPECT_LT(t, t_ref + 15.0 + 2.0);
+  }
+  // A configuration whose IR zone count is not the artefact's camera zones is refused.
+  models::EngineConfig bad = fixture().cfg;
+  bad.sapphire.ir_zones_around = 3;
+  rt::SimulatedClock clock;
+  rt::Loop loop(clock);
+  EXPECT_FALSE(loop.configure(bad, kHash, fixture().artefact));
+  EXPECT_NE(loop.error().find("camera zones"), std::string::npos) << loop.error();
+}
+
 TEST(Loop, CycleAllocatesNothingAfterActivate) {
   rt::SimulatedClock clock;
   rt::Loop loop(clock, {8, 8, 4, 64});  // small queues: they fill, records are dropped
@@ -451,6 +487,12 @@ TEST(Loop, CycleAllocatesNothingAfterActivate) {
     if (t >= 0.3 && t < 0.32 && line.find(" crank ") != std::string::npos) return false;
     if (std::abs(t - 0.4) < 1e-9 && line.find(" oil ") != std::string::npos) {
       line = line.substr(0, line.find(" oil ")) + " oil nan";
+    }
+    if (line.find(" crank ") != std::string::npos && std::lround(t * 1e4) % 100 == 0) {
+      std::ostringstream o;
+      o.precision(17);
+      o << line << "\n" << t << " ir 350 352";  // IR frames: the correction path too
+      line = o.str();
     }
     return true;
   }));
@@ -465,6 +507,7 @@ TEST(Loop, CycleAllocatesNothingAfterActivate) {
   EXPECT_GT(loop.counters().telemetry_dropped, 0U);  // the queue was never drained
   EXPECT_GT(loop.counters().held_steps, 0U);
   EXPECT_GT(loop.counters().estimator_steps, 4000U);
+  EXPECT_GT(loop.counters().ir_corrections, 40U);
 }
 
 TEST(SessionLog, ReadsEveryChannelAndRefusesBadLines) {

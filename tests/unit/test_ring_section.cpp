@@ -4,6 +4,10 @@
 //    and then by adaptive Simpson quadrature, for half-Sommerfeld and Reynolds conditions;
 //  - the infinite-width limits W = 2 μUR/h0 and 2.4475 μUR/h0;
 //  - a flat face in pure squeeze, W = μ b³ V / h³; Couette friction μUb/h and film h/2;
+//  - the film left behind and the friction along fine sweeps of h_min, gas pressure and
+//    squeeze that move the rupture across many nodes: the closed-form flux at the rupture of
+//    the parabola with edge pressures and squeeze (both conditions, with reformation), and
+//    the smoothness of the error along the sweep;
 //  - derivatives against central finite differences; starvation by its own definitions.
 #include <gtest/gtest.h>
 
@@ -44,6 +48,13 @@ struct Parabola {
   }
   double j2(double s) const { return (i2(s - 0.5 * b) - i2(-0.5 * b)) / (h0 * h0); }
   double j3(double s) const { return (i3(s - 0.5 * b) - i3(-0.5 * b)) / (h0 * h0 * h0); }
+  // K3(s) = ∫₀^s s'/h³ ds' (s' = t + b/2; ∫ t/(1+a²t²)³ dt = −1/(4a²(1+a²t²)²)).
+  double k3(double s) const {
+    const double A = a();
+    auto u = [&](double x) { return 1 + A * A * (x - 0.5 * b) * (x - 0.5 * b); };
+    const double odd = -(1 / (u(s) * u(s)) - 1 / (u(0) * u(0))) / (4 * A * A * h0 * h0 * h0);
+    return odd + 0.5 * b * j3(s);
+  }
 };
 
 double adaptive_simpson(const std::function<double(double)>& f, double a, double b, double fa,
@@ -470,6 +481,171 @@ TEST(RingSection, FrictionIsTheViscousDissipationOverU) {
         SectionStatus::kConverged);
     EXPECT_CLOSE(r.friction_viscous_N_per_m, ref, ringguard::test::rel(5e-3)) << ratio;
     EXPECT_GT(r.friction_viscous_N_per_m, 0.0);
+  }
+}
+
+// The film the smooth, flooded parabola leaves behind, from the closed-form solution of
+// eq. (4) with edge pressures and squeeze: continuity makes the flux q(s) = q0 − ḣ s, so
+// dp/ds = 12μ (U h/2 − q(s))/h³ and
+//     p(s) = p_lead + 6μU J2(s) − 12μ q0 J3(s) + 12μ ḣ K3(s).
+// Half-Sommerfeld, eq. (9): q0 from p(b) = p_trail, s_c the first zero of p after its peak, and
+// with p_trail > 0 the film reforms at the last zero s_r before the trailing edge.
+// Reynolds, eq. (10): p(s_c) = p'(s_c) = 0, i.e. q(s_c) = U h(s_c)/2 (eq. 20) — q0 = U h(s_c)/2
+// + ḣ s_c — and p(s_c) = 0 fix s_c (p_trail = 0 only here: no reformation).
+// The ruptured zone [s_c, s_r] carries q(s_c) unchanged (JFO: the squeeze there moves only the
+// void), the reformed film changes it by its own squeeze: film_left = (q(s_c) − ḣ (b − s_r))/U.
+// Friction: the shear μU/h + (h/2) p' of the full film, a partial film of fill
+// min(1, 2 q(s_c)/(U h)) on [s_c, s_r].
+struct ParabolaOutlet {
+  double film_left_m, rupture_m, friction_N_per_m;
+};
+ParabolaOutlet reference_outlet(const Parabola& par, double u, double mu, double hdot,
+                                double p_lead, double p_trail, PressureBoundary bc) {
+  const double b = par.b;
+  auto pressure = [&](double s, double q0) {
+    return p_lead + 6 * mu * u * par.j2(s) - 12 * mu * q0 * par.j3(s) + 12 * mu * hdot * par.k3(s);
+  };
+  auto bisect = [](const std::function<double(double)>& f, double lo, double hi) {
+    const bool rising = f(lo) < 0;
+    for (int i = 0; i < 200; ++i) {
+      const double m = 0.5 * (lo + hi);
+      ((f(m) < 0) == rising ? lo : hi) = m;
+    }
+    return 0.5 * (lo + hi);
+  };
+  constexpr int kScan = 4000;
+  double q0 = 0, sc = b;
+  if (bc == PressureBoundary::kHalfSommerfeld) {
+    q0 = (p_lead - p_trail + 6 * mu * u * par.j2(b) + 12 * mu * hdot * par.k3(b)) /
+         (12 * mu * par.j3(b));
+    int peak = 0;
+    for (int k = 1; k <= kScan; ++k) {
+      if (pressure(b * k / kScan, q0) > pressure(b * peak / kScan, q0)) peak = k;
+    }
+    for (int k = peak + 1; k <= kScan; ++k) {
+      if (pressure(b * k / kScan, q0) <= 0) {
+        sc = bisect([&](double s) { return pressure(s, q0); }, b * (k - 1) / kScan, b * k / kScan);
+        break;
+      }
+    }
+  } else {
+    auto g = [&](double s) { return pressure(s, 0.5 * u * par.h(s) + hdot * s); };
+    sc = -1;
+    for (int k = kScan / 2 + 1; k <= kScan && sc < 0; ++k) {  // downstream of the crown
+      if (g(b * k / kScan) <= 0) sc = bisect(g, b * (k - 1) / kScan, b * k / kScan);
+    }
+    EXPECT_GT(sc, 0) << "the reference film does not rupture on the face";
+    q0 = 0.5 * u * par.h(sc) + hdot * sc;
+  }
+  double sr = b;
+  if (bc == PressureBoundary::kHalfSommerfeld && sc < b && p_trail > 0) {
+    for (int k = kScan - 1; k >= 0; --k) {
+      if (pressure(b * k / kScan, q0) <= 0) {
+        sr = bisect([&](double s) { return pressure(s, q0); }, b * k / kScan, b * (k + 1) / kScan);
+        break;
+      }
+    }
+  }
+  const double q_c = q0 - hdot * sc;
+  const double q_out = q_c - hdot * (b - sr);
+  auto full = [&](double s) {
+    const double hs = par.h(s);
+    return mu * u / hs + 0.5 * hs * 12 * mu * (0.5 * u * hs - (q0 - hdot * s)) / (hs * hs * hs);
+  };
+  auto partial = [&](double s) {
+    const double hs = par.h(s);
+    return mu * u / hs * std::min(1.0, 2 * q_c / (u * hs));
+  };
+  const double eps = 1e-10 * mu * u * b / par.h0;
+  const double friction = integrate(full, 0, sc, eps) +
+                          (sc < sr ? integrate(partial, sc, sr, eps) : 0) +
+                          (sr < b ? integrate(full, sr, b, eps) : 0);
+  return {q_out / u, sc, friction};
+}
+
+enum class Sweep { kFilm, kLeadingPressure, kSqueeze };
+
+struct OutletCase {
+  const char* name;
+  PressureBoundary bc;
+  double p_lead_Pa, p_trail_Pa, squeeze_m_per_s;
+  Sweep sweep;  ///< h_min over 0.5 … 3 µm; else h_min 1 µm and ḣ over ±2 mm/s, or h_min 2.5 µm
+                ///< and p_lead over 0 … 2 MPa
+  int min_crossings;  ///< nodes the rupture must pass along the sweep
+};
+
+// The outlet flux is evaluated at the rupture located between nodes: along a fine sweep the
+// rupture crosses many cells, and film_left must follow the closed form smoothly. (With the
+// rupture taken at a node, half-Sommerfeld film_left jumped by up to 45 % between
+// neighbouring films whatever the node count, friction by up to 9 %.)
+TEST(RingSection, FilmLeftFollowsTheRuptureContinuously) {
+  const double b = 1.5e-3, delta = 5e-6, u = 5.0, mu = 0.01;
+  using PB = PressureBoundary;
+  const std::vector<OutletCase> cases{
+      // symmetric: the half-Sommerfeld zero sits on the crown node whatever h is
+      {"HS, h_min sweep, no edge pressure", PB::kHalfSommerfeld, 0, 0, 0, Sweep::kFilm, 0},
+      {"HS, h_min sweep, gas 0.5/0.1 MPa", PB::kHalfSommerfeld, 5e5, 1e5, 0, Sweep::kFilm, 2},
+      {"HS, p_lead sweep, trailing 0.1 MPa", PB::kHalfSommerfeld, 0, 1e5, 0,
+       Sweep::kLeadingPressure, 4},
+      {"HS, squeeze sweep", PB::kHalfSommerfeld, 0, 0, 0, Sweep::kSqueeze, 10},
+      {"HS, squeeze sweep, gas 0.3 MPa", PB::kHalfSommerfeld, 3e5, 0, 0, Sweep::kSqueeze, 10},
+      // the film reforms ahead of the trailing edge's gas: JFO flux through the ruptured zone
+      {"HS, squeeze sweep, trailing 0.2 MPa", PB::kHalfSommerfeld, 0, 2e5, 0, Sweep::kSqueeze, 10},
+      {"Reynolds, h_min sweep", PB::kReynolds, 0, 0, 0, Sweep::kFilm, 5},
+      {"Reynolds, p_lead sweep, approach squeeze", PB::kReynolds, 0, 0, -1e-3,
+       Sweep::kLeadingPressure, 3},
+      {"Reynolds, squeeze sweep, gas 0.5 MPa", PB::kReynolds, 5e5, 0, 0, Sweep::kSqueeze, 5},
+  };
+  std::printf(
+      "  case: max |film_left/ref − 1|, max |Δ² of it|, max |friction/ref − 1|, "
+      "max |Δ² of it|, nodes the rupture crosses\n");
+  constexpr int kSweep = 241;
+  for (const OutletCase& c : cases) {
+    RingSectionSolver solver;
+    std::vector<double> e_film(kSweep), e_fric(kSweep);
+    double max_film = 0, max_fric = 0;
+    int crossings = 0, cell = -1;
+    for (int k = 0; k < kSweep; ++k) {
+      const double t = k / (kSweep - 1.0);
+      double h = 1e-6, p_lead = c.p_lead_Pa, squeeze = c.squeeze_m_per_s;
+      if (c.sweep == Sweep::kFilm) h = 0.5e-6 * std::pow(6.0, t);
+      if (c.sweep == Sweep::kLeadingPressure) {
+        h = 2.5e-6;  // the gas pressure of the order of the film's
+        p_lead = 2e6 * t;
+      }
+      if (c.sweep == Sweep::kSqueeze) squeeze = -2e-3 + 4e-3 * t;
+      SectionInputs in = smooth_inputs(b, delta, u, c.bc, 101);
+      in.pressure_top_Pa = p_lead;  // upstroke: the top edge leads
+      in.pressure_bottom_Pa = c.p_trail_Pa;
+      in.squeeze_rate_m_per_s = squeeze;
+      SectionResult r;
+      ASSERT_EQ(solver.solve_film(in, h, r), SectionStatus::kConverged) << c.name << " " << k;
+      const ParabolaOutlet ref =
+          reference_outlet(Parabola{b, h, delta}, u, mu, squeeze, p_lead, c.p_trail_Pa, c.bc);
+      e_film[k] = r.film_left_m / ref.film_left_m - 1;
+      e_fric[k] = r.friction_viscous_N_per_m / ref.friction_N_per_m - 1;
+      max_film = std::max(max_film, std::abs(e_film[k]));
+      max_fric = std::max(max_fric, std::abs(e_fric[k]));
+      const int c_k = static_cast<int>(
+          std::upper_bound(r.x_m.begin(), r.x_m.begin() + r.n, ref.rupture_m) - r.x_m.begin());
+      if (k > 0) crossings += std::abs(c_k - cell);
+      cell = c_k;
+    }
+    double d2_film = 0, d2_fric = 0;
+    for (int k = 1; k + 1 < kSweep; ++k) {
+      d2_film = std::max(d2_film, std::abs(e_film[k + 1] - 2 * e_film[k] + e_film[k - 1]));
+      d2_fric = std::max(d2_fric, std::abs(e_fric[k + 1] - 2 * e_fric[k] + e_fric[k - 1]));
+    }
+    std::printf("  %-42s %.2e %.2e  %.2e %.2e  %d\n", c.name, max_film, d2_film, max_fric, d2_fric,
+                crossings);
+    EXPECT_GE(crossings, c.min_crossings) << c.name;
+    // Against the closed form: the 101-node film within 0.1 % (second order in the cell),
+    // its friction within 1 % (first order: the nodal quadrature across the rupture).
+    EXPECT_LE(max_film, 1e-3) << c.name;
+    EXPECT_LE(max_fric, 1e-2) << c.name;
+    // Smooth along the sweep: the error's second difference stays far below a jump's.
+    EXPECT_LE(d2_film, 1e-4) << c.name;
+    EXPECT_LE(d2_fric, 5e-4) << c.name;
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -224,6 +225,53 @@ TEST(SapphireRisk, CorrectionAppliesTheGainToTransformedInnovations) {
     EXPECT_EQ(m3.correct(y, std::vector<std::uint8_t>{0, 0}), SapphireStatus::kNoMeasurement);
     EXPECT_EQ(m3.correct(y_nan, std::vector<std::uint8_t>{1, 0}), SapphireStatus::kNonFiniteInput);
     EXPECT_CLOSE(m3.state()[0], 0.1, abs(1e-12));
+  }
+}
+
+// A correction folded into a phased step (what the real-time loop does with an IR frame) is
+// correct() followed by step(): bit-identical state, node temperatures, heating rates and
+// risk, for any number of phases; all zones invalid: the plain step; wrong sizes refused.
+TEST(SapphireRisk, PhasedStepWithCorrectionIsCorrectThenStep) {
+  for (double slope : {1.0, 2.0}) {
+    ViewData d = small_view(slope);
+    const std::vector<double> u{1000.0}, u2{1500.0};
+    const std::vector<double> y{kRef_K + 0.1 / slope + 1.0, kRef_K + 0.2 / slope - 1.0};
+    for (int phases : {1, 3, 7}) {
+      for (const std::vector<std::uint8_t>& valid :
+           {std::vector<std::uint8_t>{1, 1}, std::vector<std::uint8_t>{1, 0},
+            std::vector<std::uint8_t>{0, 0}}) {
+        SapphireRiskModel a(d.view()), b(d.view());
+        ASSERT_EQ(a.step(u), SapphireStatus::kOk);
+        ASSERT_EQ(b.step(u), SapphireStatus::kOk);
+        const SapphireStatus ca = a.correct(y, valid);
+        const SapphireStatus sa = a.step(u2);
+        ASSERT_EQ(b.begin_phased_step(u2, phases, y, valid), SapphireStatus::kOk);
+        EXPECT_EQ(b.last_correction_status(), ca);
+        SapphireStatus sb = SapphireStatus::kOk;
+        int calls = 0;
+        while (!b.advance_phased_step(sb)) ++calls;
+        EXPECT_EQ(calls + 1, phases);
+        EXPECT_EQ(sb, sa);
+        const auto same = [](std::span<const double> p, std::span<const double> q) {
+          if (p.size() != q.size()) return false;
+          for (std::size_t i = 0; i < p.size(); ++i) {
+            if (std::bit_cast<std::uint64_t>(p[i]) != std::bit_cast<std::uint64_t>(q[i])) {
+              return false;
+            }
+          }
+          return true;
+        };
+        EXPECT_TRUE(same(a.state(), b.state())) << phases;
+        EXPECT_TRUE(same(a.node_temperatures_K(), b.node_temperatures_K())) << phases;
+        EXPECT_TRUE(same(a.heating_rates_K_per_s(), b.heating_rates_K_per_s())) << phases;
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(a.risk().index),
+                  std::bit_cast<std::uint64_t>(b.risk().index));
+      }
+    }
+    SapphireRiskModel c(d.view());
+    EXPECT_EQ(c.begin_phased_step(u, 2, std::vector<double>{kRef_K}, std::vector<std::uint8_t>{1}),
+              SapphireStatus::kSizeMismatch);
+    EXPECT_FALSE(c.phased_step_pending());
   }
 }
 

@@ -125,7 +125,7 @@ int run_cycle(const CycleOptions& o) {
         " \"nonconverged_steps\": %d, \"section_warnings\": %d,\n"
         " \"min_film_m\": %.6e, \"min_film_crank_deg\": %.3f, \"min_film_phi_deg\": %.3f, "
         "\"min_film_uniform\": %s,\n"
-        " \"mean_friction_power_W\": %.6g, \"peak_friction_power_W\": %.6g,\n"
+        " \"mean_friction_power_W\": %.9g, \"peak_friction_power_W\": %.9g,\n"
         " \"regime_fraction\": %s,\n"
         " \"bore_wear_max_m_per_cycle\": %.6e, \"bore_wear_volume_m3_per_cycle\": %.6e,\n"
         " \"ring_wear_max_m_per_cycle\": %.6e,\n"

@@ -124,7 +124,7 @@ int run_thermal(const ThermalOptions& o) {
         " \"mesh\": [%d, %d, %d], \"fe_nodes\": %d, \"zones\": %d, \"rom_order\": %d, "
         "\"rom_intermediate_order\": %d, \"rom_step_s\": %.6g, \"monitoring_nodes\": %zu, "
         "\"wall_pairs\": %zu, \"stress_points\": %d, \"camera_zones\": %d,\n"
-        " \"duration_s\": %.6g, \"friction_scale\": %.6g, \"friction_power_W\": %.6g, "
+        " \"duration_s\": %.6g, \"friction_scale\": %.6g, \"friction_power_W\": %.9g, "
         "\"gas_heat_in_W\": %.6g,\n"
         " \"fe\": {\"initial_max_bore_K\": %.6f, \"final_max_bore_K\": %.6f, \"peak_rise_K\": "
         "%.6f, "

@@ -65,6 +65,10 @@ struct CylinderCouplingView {
   std::span<const int> grid_node;
   double loop_step_s{1e-4};  ///< the loop's Δt (s): the model's step_s must be a whole
                              ///< number L ≥ 1 of it (within 1e-9 relative)
+  /// Thermal steps between IR corrections the Kalman gain was designed for (≥ 1; the
+  /// artefact's /sapphire/camera_period_steps): camera frames offered more often are held
+  /// (the newest wins) until that many thermal steps have passed since the last correction.
+  int camera_period_steps{1};
 };
 
 /// Inputs of one composed step: the ring's, without the temperatures it now gets from the
@@ -79,6 +83,13 @@ struct CylinderEstimatorInputs {
   /// Optional N measured film temperatures (K, finite, > 0), e.g. from the IR camera zones:
   /// used for the ring instead of the model's. The model still gets the friction heat.
   std::span<const double> measured_film_temperature_K;
+  /// Optional IR camera zone temperatures (K, the model's camera_count values, zone
+  /// c = row · around + column) and a validity flag per zone (non-zero = valid), e.g. a new
+  /// frame: held and folded into the next thermal step as its correction
+  /// (SapphireRiskModel::begin_phased_step with camera), at most once per
+  /// coupling.camera_period_steps thermal steps. Both empty: no frame this step.
+  std::span<const double> camera_K;
+  std::span<const std::uint8_t> camera_valid;
 };
 
 /// What a composed step did: the ring's status and, when a thermal step committed during it,
@@ -88,6 +99,8 @@ struct CylinderStatus {
   SapphireStatus thermal{SapphireStatus::kOk};  ///< of the last thermal step committed or
                                                 ///< rejected (kOk before the first)
   bool thermal_committed{false};                ///< a thermal step completed in this call
+  bool correction_begun{false};  ///< a held camera frame went into the thermal step begun now
+  SapphireStatus correction{SapphireStatus::kOk};  ///< its status (correct()'s meanings)
 };
 
 class CylinderEstimator {
@@ -135,6 +148,10 @@ class CylinderEstimator {
   std::vector<double> column_sum_;       // Σ split·|P_i|·share·(columns/N) per column (W/m)
   std::vector<double> heat_, flux_;      // ∫ q dt per zone (J/m²) this interval; last mean
   std::vector<double> film_t_, bore_t_;  // ring inputs: N; N×M (rows filled on demand)
+  std::vector<double> cam_k_;            // the held camera frame …
+  std::vector<std::uint8_t> cam_valid_;  // … and its flags
+  bool cam_held_{false};
+  int steps_since_correction_{0};  // thermal steps begun since the last correction
   CylinderStatus last_{};
 };
 

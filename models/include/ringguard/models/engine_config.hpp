@@ -429,4 +429,8 @@ struct ConfigIssue {
 /// with the value in SI as the struct holds it. Setup-time (allocates).
 [[nodiscard]] std::vector<ConfigIssue> validate(const EngineConfig& c);
 
+/// "invalid engine configuration:" and one line "  key = value (accepted: …)" per issue;
+/// empty for no issues. The message every consumer of a configuration gives.
+[[nodiscard]] std::string issues_text(const std::vector<ConfigIssue>& issues);
+
 }  // namespace ringguard::models

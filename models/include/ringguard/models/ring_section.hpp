@@ -38,10 +38,18 @@
 // asperity share of the load is below `regime_share`, full boundary when the hydrodynamic
 // share is, mixed otherwise.
 //
+// Film left behind: the rupture point s_c — the first zero of p after its peak (half-
+// Sommerfeld), where p = dp/ds = 0 (Reynolds), or the trailing edge — is located between the
+// nodes, and the oil the full film carries there, q_out = q(s_c) (Couette + Poiseuille,
+// eq. 18; the flux of eq. 5, which only the squeeze changes along the film), stays on the
+// bore: film_left = q_out/U. Steady, that is the flux at the pressure peak, U h0/2 (eq. 20),
+// so a starved ring passes on the U h̄ it took in (eqs. 21–22). It moves continuously with the
+// film, whatever the grid.
+//
 // Friction per unit circumference: viscous shear of the attached film, τ = μU/h − (h/2)dp/ds
 // on the ring (smooth-film shear; the dissertation gives no shear flow factors), with the
-// ruptured region carrying a partial film of the flux leaving the pressure zone, plus
-// boundary friction μ_b·F_a. Wear: Archard, eq. (1), on F_a.
+// ruptured region beyond s_c carrying a partial film of q_out, plus boundary friction
+// μ_b·F_a. Wear: Archard, eq. (1), on F_a.
 //
 // RingSectionSolver is a workspace sized for kMaxSectionNodes: construct once, then every
 // call is noexcept and performs no heap allocation.
@@ -159,7 +167,8 @@ struct SectionResult {
   double friction_N_per_m{0.0};             ///< total friction, opposing the ring's motion (N/m)
   double friction_power_W_per_m{0.0};       ///< friction·U (W/m)
   double inlet_flux_m2_per_s{0.0};          ///< oil flux entering the film at x₁ (m²/s)
-  double film_left_m{0.0};                  ///< oil left on the bore behind the ring, q_out/U (m)
+  double film_left_m{0.0};                  ///< oil left on the bore behind the ring, q_out/U
+                                            ///< (m): the full film's flux at the rupture
   double ring_wear_rate_m2_per_s{0.0};      ///< Archard worn volume per unit circumference (m²/s)
   double bore_wear_rate_m2_per_s{0.0};      ///< same for the bore
   int n{0};                                 ///< nodes of the attached-film arrays below

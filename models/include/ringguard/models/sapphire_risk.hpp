@@ -205,7 +205,20 @@ class SapphireRiskModel {
   /// A new begin_phased_step() abandons an unfinished one. step(), correct(), reset() and
   /// set_state() must not be called while a phased step is pending (phased_step_pending();
   /// they would be overwritten at its commit). noexcept, no allocation.
-  SapphireStatus begin_phased_step(std::span<const double> zone_flux_W_per_m2, int phases) noexcept;
+  ///
+  /// With camera zone temperatures (camera_count values and flags, as correct()), the phased
+  /// step is correct() followed by step(), bit-identical to that pair: begin forms the
+  /// corrected state z + K ν from the model's current camera outputs (cheap: order × camera
+  /// products), the first work segment forms the corrected surface-node temperatures (for
+  /// the heating-rate history, as correct() shifts it), the step proceeds from the corrected
+  /// state. last_correction_status() says what the correction did (correct()'s statuses;
+  /// kNoMeasurement / kNonFiniteState: not applied, the step goes on uncorrected). Wrong
+  /// sizes: kSizeMismatch, nothing started.
+  SapphireStatus begin_phased_step(std::span<const double> zone_flux_W_per_m2, int phases,
+                                   std::span<const double> camera_temps_K = {},
+                                   std::span<const std::uint8_t> camera_valid = {}) noexcept;
+  /// The status of the correction folded into the last begun phased step (kOk without one).
+  [[nodiscard]] SapphireStatus last_correction_status() const noexcept { return corr_status_; }
   bool advance_phased_step(SapphireStatus& result) noexcept;
   [[nodiscard]] bool phased_step_pending() const noexcept { return phase_pending_; }
 
@@ -233,6 +246,9 @@ class SapphireRiskModel {
   bool update_outputs_from(std::span<const double> node_v, std::span<const double> cam_v,
                            std::span<const double> stress) noexcept;  // products given
   SapphireStatus finish_step(bool in_range) noexcept;  // heating rates and risk after a step
+  // The camera innovation into nu (camera_count values); returns the zones used.
+  int form_innovation(std::span<const double> camera_temps_K, std::span<const std::uint8_t> valid,
+                      double* nu, bool& non_finite) const noexcept;
   [[nodiscard]] std::size_t segment_rows(int seg) const noexcept;
   [[nodiscard]] std::size_t segment_cols(int seg) const noexcept;
   bool update_risk(bool in_range) noexcept;  // in_range, cleared if the strength table was left
@@ -248,6 +264,10 @@ class SapphireRiskModel {
   std::vector<double> history_, rate_, innovation_;
   // Phased step (begin_phased_step): the products at the new state and the cursor.
   std::vector<double> phase_z_, phase_bu_, phase_node_v_, phase_cam_v_, phase_stress_, phase_u_;
+  // A correction folded into the phased step: the corrected state, V at the surface nodes.
+  std::vector<double> corr_z_, corr_v_;
+  bool corr_pending_{false};
+  SapphireStatus corr_status_{SapphireStatus::kOk};
   std::size_t phase_work_total_{0}, phase_work_done_{0}, phase_col_{0};
   int phases_{1}, phase_{0}, phase_seg_{0};
   bool phase_pending_{false};

@@ -97,7 +97,9 @@ inline constexpr std::size_t kMaxIrZones = models::kMaxOnlineIrZones;
 struct IrFrame {
   std::int64_t time_ns{0};                   ///< frame time (ns)
   std::uint32_t count{0};                    ///< zones, = ir_zones_around × ir_zones_axial
-  std::array<double, kMaxIrZones> zone_K{};  ///< zone mean temperatures, around-major (K)
+  std::array<double, kMaxIrZones> zone_K{};  ///< zone mean temperatures (K), zone
+                                             ///< row · ir_zones_around + column (the reduced
+                                             ///< model's camera zone order)
 };
 
 enum class CommandCode : std::uint8_t {

@@ -32,10 +32,12 @@
 //      bracket it) or modelled from the configuration (models/cylinder_pressure.hpp) —
 //      Telemetry::pressure_source says which — the ring back pressure of the configuration,
 //      and the measured supplied film (channel valid: the one value on every node) or the
-//      bore state. Without a valid tracker nothing is stepped (state held), the estimate is
-//      flagged invalid and the ring quantities go to the guard as NaN (→ their invalid
-//      level); when the tracker is valid again the film history is reset (no squeeze
-//      across the gap);
+//      bore state; a new valid IR frame goes with it (held by the estimator and folded into
+//      the next thermal step as its Kalman correction, at most once per the artefact's
+//      camera period: models/cylinder_estimator.hpp). Without a valid tracker nothing is stepped
+//      (state held), the estimate is flagged invalid and the ring quantities go to the guard as NaN
+//      (→ their invalid level); when the tracker is valid again the film history is reset (no
+//      squeeze across the gap);
 //   5. guard quantities: film ratio min_i h_i/σ; asperity share Σ F_asp / Σ (F_asp + F_hyd)
 //      (0 without load); wear rate max_i V̇_i / b (bore wear volume rate per unit
 //      circumference over the face width: m/s); sapphire surface temperature, |through-wall
@@ -123,6 +125,8 @@ struct Telemetry {
   std::uint8_t risk_criterion{0};  ///< models::RiskCriterion
   std::int32_t risk_node{-1};      ///< FE node of the risk
   models::SapphireStatus thermal{models::SapphireStatus::kOk};
+  std::uint64_t ir_corrections{0};  ///< IR frames folded into the thermal model so far
+  models::SapphireStatus last_ir_correction{models::SapphireStatus::kOk};  ///< its status
   GuardLevel guard_level{GuardLevel::kOk};
 };
 
@@ -164,6 +168,8 @@ struct LoopOutputCounters {
   std::uint64_t estimator_errors{0};
   std::uint64_t dt_clamped{0};  ///< steps whose measured Δt exceeded 0.1 s (clamped to it)
   std::uint64_t sleep_errors{0};
+  std::uint64_t ir_frames{0};       ///< new valid IR frames handed to the estimator
+  std::uint64_t ir_corrections{0};  ///< of them folded into a thermal step (camera period)
   std::uint64_t modelled_pressure_steps{0};
   std::uint64_t telemetry_dropped{0};
   std::uint64_t status_dropped{0};
@@ -238,6 +244,10 @@ class Loop {
   [[nodiscard]] const models::EngineConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] std::int64_t period_ns() const noexcept { return period_ns_; }
   [[nodiscard]] std::int64_t next_deadline_ns() const noexcept { return deadline_ns_; }
+  /// The estimator's bore coupling, from the artefact's /sapphire/drive (mesh z → bore z,
+  /// the gas pattern input at its design value, the camera period); configured loops only.
+  /// Its spans point into the artefact and this loop.
+  [[nodiscard]] models::CylinderCouplingView coupling() const noexcept;
   /// Steps between telemetry / status / health records.
   [[nodiscard]] std::uint64_t telemetry_every_steps() const noexcept { return tel_every_; }
 
@@ -246,8 +256,6 @@ class Loop {
   [[nodiscard]] double measured_pressure_Pa(double crank_deg, bool& ok) const noexcept;
   void fill_telemetry(std::int64_t now_ns, const CrankEstimate& ce) noexcept;
   void fail(const std::string& why);
-  // The bore coupling from the artefact's /sapphire/drive (mesh z → bore z).
-  [[nodiscard]] models::CylinderCouplingView coupling() const noexcept;
   [[nodiscard]] std::size_t ir_zone_count() const noexcept;
 
   Clock& clock_;
@@ -270,8 +278,10 @@ class Loop {
   std::unique_ptr<SpscQueue<HealthRecord>> health_q_;
   std::unique_ptr<Guard> guard_;
   std::unique_ptr<LoopStats> stats_;
-  std::vector<double> p_model_;   // modelled cylinder pressure at i·kModelStepDeg
-  std::vector<double> supplied_;  // N: the measured supplied film
+  std::vector<double> p_model_;             // modelled cylinder pressure at i·kModelStepDeg
+  std::vector<double> supplied_;            // N: the measured supplied film
+  std::vector<std::uint8_t> camera_valid_;  // all 1: every zone of a valid frame is used
+  models::SapphireStatus last_correction_{models::SapphireStatus::kOk};
   double sigma_m_{0.0}, ring_width_m_{0.0};
   std::int64_t period_ns_{100000};
   std::uint64_t tel_every_{1}, status_every_{1}, health_every_{1};
