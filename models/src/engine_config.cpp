@@ -640,6 +640,7 @@ void check_loop(Checker& ck, const LoopConfig& l) {
   ck.range("loop.health_period_s", l.health_period_s, step, 60.0, "s");
   ck.range("loop.rt_priority", l.rt_priority, 1, 99);
   ck.range("loop.cpu", l.cpu, -1, 1023);
+  ck.range("loop.cpu_dma_latency_us", l.cpu_dma_latency_us, -1, 100000);
 }
 
 // One guarded quantity as validate() sees it: its key, direction, range and unit.

@@ -1,9 +1,11 @@
 // The fixed-step real-time loop (loop.hpp).
 #include "ringguard/rt/loop.hpp"
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -546,6 +548,19 @@ RtThreadReport prepare_rt_thread(const models::LoopConfig& cfg, std::size_t stac
     r.warnings.push_back("SCHED_FIFO priority " + std::to_string(cfg.rt_priority) + ": " +
                          std::strerror(e) +
                          " (needs CAP_SYS_NICE or an RLIMIT_RTPRIO): running SCHED_OTHER");
+  }
+  if (cfg.cpu_dma_latency_us >= 0) {
+    // PM QoS: the request holds while the file is open (kernel Documentation/power/pm_qos),
+    // so the descriptor is kept for the process's life.
+    static int qos_fd = -1;
+    if (qos_fd < 0) qos_fd = ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+    const std::int32_t us = cfg.cpu_dma_latency_us;
+    if (qos_fd >= 0 && ::write(qos_fd, &us, sizeof us) == static_cast<ssize_t>(sizeof us)) {
+      r.cpu_latency_held = true;
+    } else {
+      r.warnings.push_back(std::string("/dev/cpu_dma_latency: ") + std::strerror(errno) +
+                           ": CPUs may enter deep idle states (longer wake-up latency)");
+    }
   }
   if (stack_bytes > 0) {
     prefault_stack(stack_bytes);

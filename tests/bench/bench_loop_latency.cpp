@@ -204,9 +204,13 @@ int main(int argc, char** argv) {
   bus.join();
   drain.join();
   for (const auto& w : report.warnings) std::printf("  warning: %s\n", w.c_str());
-  std::printf("  rt thread: SCHED_FIFO %s, memory locked %s, pinned %s, stack prefaulted %s\n",
-              report.fifo ? "yes" : "no", report.memory_locked ? "yes" : "no",
-              report.pinned ? "yes" : "no", report.stack_prefaulted ? "yes" : "no");
+  std::printf(
+      "  rt thread: SCHED_FIFO %s, memory locked %s, pinned %s, stack prefaulted %s, "
+      "cpu_dma_latency %s\n",
+      report.fifo ? "yes" : "no", report.memory_locked ? "yes" : "no", report.pinned ? "yes" : "no",
+      report.stack_prefaulted ? "yes" : "no",
+      report.cpu_latency_held ? (std::to_string(cfg.loop.cpu_dma_latency_us) + " us").c_str()
+                              : "not held");
   const rt::LoopStats& st = loop.stats();
   const double w_us = static_cast<double>(st.wake_latency().bin_width_ns()) * 1e-3;
   const Figures lat = from_histogram(st.wake_latency().bins(), w_us,

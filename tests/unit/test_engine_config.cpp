@@ -801,6 +801,7 @@ health_period_s = 2.0
 rt_priority = 60
 cpu = 1
 lock_memory = false
+cpu_dma_latency_us = -1
 
 [guard]
 invalid_input_level = "shutdown"
@@ -835,6 +836,7 @@ stale_after_s = 3.0
   EXPECT_EQ(c.loop.rt_priority, 60);
   EXPECT_EQ(c.loop.cpu, 1);
   EXPECT_FALSE(c.loop.lock_memory);
+  EXPECT_EQ(c.loop.cpu_dma_latency_us, -1);
   EXPECT_EQ(c.guard.invalid_input_level, ringguard::models::GuardLevel::kShutdown);
   const auto& st = c.guard.surface_temperature;
   EXPECT_CLOSE(st.warn.threshold, 393.15, kTight);  // 120 °C

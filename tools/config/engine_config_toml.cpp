@@ -1247,6 +1247,7 @@ void read_loop(Section& s, models::LoopConfig& l) {
   s.integer("rt_priority", l.rt_priority);
   s.integer("cpu", l.cpu);
   s.flag("lock_memory", l.lock_memory);
+  s.integer("cpu_dma_latency_us", l.cpu_dma_latency_us);
   s.finish();
 }
 

@@ -282,6 +282,10 @@ struct LoopConfig {
   int rt_priority{80};
   int cpu{-1};
   bool lock_memory{true};
+  /// Wake-up latency the CPUs may add by idling (PM QoS, /dev/cpu_dma_latency, held while
+  /// the process runs): 0 keeps them out of deep idle states, as cyclictest does; −1 leaves
+  /// the host's setting. −1 … 100000 µs.
+  int cpu_dma_latency_us{0};
 };
 
 /// One guard level of one quantity. The level's condition holds while the value is beyond

@@ -310,13 +310,16 @@ struct RtThreadReport {
   bool pinned{false};         ///< pinned to the configured CPU (false also when cpu = −1)
   bool memory_locked{false};  ///< mlockall(MCL_CURRENT | MCL_FUTURE)
   bool stack_prefaulted{false};
+  bool cpu_latency_held{false};  ///< /dev/cpu_dma_latency holds loop.cpu_dma_latency_us
   std::vector<std::string> warnings;
 };
 
 /// Applies the RT settings of `cfg` to the calling thread (setup time, before the loop's
 /// first cycle): SCHED_FIFO at rt_priority, affinity to cpu (when ≥ 0), mlockall when
 /// lock_memory, and touches `stack_bytes` of stack so that the step never faults a stack
-/// page in. Never fails: what is not permitted is a warning.
+/// page in; with cpu_dma_latency_us ≥ 0 it opens /dev/cpu_dma_latency and writes the value
+/// (the PM QoS request lasts while the file stays open: it is kept open until the process
+/// exits; a second call changes the value). Never fails: what is not permitted is a warning.
 RtThreadReport prepare_rt_thread(const models::LoopConfig& cfg,
                                  std::size_t stack_bytes = std::size_t{256} * 1024);
 
