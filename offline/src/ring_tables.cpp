@@ -81,13 +81,7 @@ double min_inlet_flux(models::RingSectionSolver& solver, const models::SectionIn
 
 void check_config(const models::EngineConfig& cfg) {
   const auto issues = models::validate(cfg);
-  if (!issues.empty()) {
-    std::string msg = "invalid engine configuration:";
-    for (const auto& is : issues) {
-      msg += "\n  " + is.key + " = " + is.value + " (accepted: " + is.accepted + ")";
-    }
-    throw std::invalid_argument(msg);
-  }
+  if (!issues.empty()) throw std::invalid_argument(models::issues_text(issues));
   if (!cfg.operating.piston_tilt_rad.empty()) {
     throw std::invalid_argument(
         "operating.piston_tilt_rad: the ring tables assume an untilted face (tilt rotates the "
