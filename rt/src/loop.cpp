@@ -159,10 +159,7 @@ bool Loop::configure(const models::EngineConfig& cfg, const std::string& config_
       return false;
     }
     camera_valid_.assign(static_cast<std::size_t>(v.camera_count), 1);
-    reader_ = std::make_unique<InputReader>(mailbox_, cfg.inputs, ir_zone_count());
-    tracker_ = std::make_unique<CrankTracker>(cfg.inputs.crank_angle);
-    guard_ = std::make_unique<Guard>(cfg_, *event_q_);
-    stats_ = std::make_unique<LoopStats>(cfg.loop);
+    // The input reader, tracker, guard and statistics are run state: made by activate().
   } catch (const std::bad_alloc&) {
     fail("out of memory while configuring the loop");
     return false;

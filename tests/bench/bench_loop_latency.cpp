@@ -42,29 +42,17 @@ struct Figures {
   double p50{0}, p90{0}, p99{0}, p999{0}, max{0}, mean{0};
 };
 
-Figures from_histogram(const std::vector<std::uint64_t>& bins, double width_us, double max_us) {
+// The figures of a loop-statistics histogram (rt/loop_stats.hpp: a percentile is the upper
+// edge of the bin holding it), in µs; `max_us` ≥ 0 replaces the histogram's own maximum.
+Figures figures(const rt::Histogram& h, double max_us = -1.0) {
   Figures f;
-  for (auto c : bins) f.n += c;
-  if (f.n == 0) return f;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < bins.size(); ++i) sum += static_cast<double>(bins[i]) * (i + 0.5);
-  f.mean = sum / static_cast<double>(f.n) * width_us;
-  const auto q = [&](double p) {
-    const auto target = static_cast<std::uint64_t>(std::ceil(p * static_cast<double>(f.n)));
-    std::uint64_t acc = 0;
-    for (std::size_t i = 0; i < bins.size(); ++i) {
-      acc += bins[i];
-      if (acc >= std::max<std::uint64_t>(target, 1)) {
-        return i + 1 == bins.size() ? max_us : (static_cast<double>(i) + 1.0) * width_us;
-      }
-    }
-    return max_us;
-  };
-  f.p50 = q(0.5);
-  f.p90 = q(0.9);
-  f.p99 = q(0.99);
-  f.p999 = q(0.999);
-  f.max = max_us;
+  f.n = h.count();
+  f.mean = h.mean_ns() * 1e-3;
+  f.p50 = static_cast<double>(h.percentile_ns(0.5)) * 1e-3;
+  f.p90 = static_cast<double>(h.percentile_ns(0.9)) * 1e-3;
+  f.p99 = static_cast<double>(h.percentile_ns(0.99)) * 1e-3;
+  f.p999 = static_cast<double>(h.percentile_ns(0.999)) * 1e-3;
+  f.max = max_us >= 0.0 ? max_us : static_cast<double>(h.max_ns()) * 1e-3;
   return f;
 }
 
@@ -76,12 +64,12 @@ void print(const char* what, const Figures& f) {
 
 // cyclictest's -h histogram: lines "<us> <count>" (6 digits each), "# Max Latencies: N".
 bool run_cyclictest(int prio, long period_us, long loops, std::size_t bins, Figures& f,
-                    std::vector<std::uint64_t>& h, std::string& cmd) {
+                    rt::Histogram& h, std::string& cmd) {
   cmd = "cyclictest -m -p " + std::to_string(prio) + " -i " + std::to_string(period_us) + " -l " +
         std::to_string(loops) + " -h " + std::to_string(bins) + " -q 2>&1";
   std::FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return false;
-  h.assign(bins + 1, 0);
+  h.clear();
   double max_us = 0.0;
   char line[512];
   bool any = false;
@@ -89,15 +77,16 @@ bool run_cyclictest(int prio, long period_us, long loops, std::size_t bins, Figu
     unsigned long us = 0;
     unsigned long long count = 0;
     if (line[0] != '#' && std::sscanf(line, "%lu %llu", &us, &count) == 2) {
-      if (us < h.size()) h[us] += count;
+      // Bin us of cyclictest holds latencies in [us, us + 1) µs: its lower edge as the sample
+      // puts it into the same 1 µs bin here.
+      for (unsigned long long k = 0; k < count; ++k) h.record(static_cast<std::int64_t>(us) * 1000);
       any = true;
     }
     if (std::strncmp(line, "# Max Latencies:", 16) == 0) max_us = std::atof(line + 16);
   }
   const int rc = pclose(p);
   if (!any || rc != 0) return false;
-  // Bin i of cyclictest holds latencies in [i, i+1) µs: the same upper-edge convention.
-  f = from_histogram(h, 1.0, max_us);
+  f = figures(h, max_us);
   return true;
 }
 
@@ -213,10 +202,8 @@ int main(int argc, char** argv) {
                               : "not held");
   const rt::LoopStats& st = loop.stats();
   const double w_us = static_cast<double>(st.wake_latency().bin_width_ns()) * 1e-3;
-  const Figures lat = from_histogram(st.wake_latency().bins(), w_us,
-                                     static_cast<double>(st.wake_latency().max_ns()) * 1e-3);
-  const Figures cpu = from_histogram(st.compute_time().bins(), w_us,
-                                     static_cast<double>(st.compute_time().max_ns()) * 1e-3);
+  const Figures lat = figures(st.wake_latency());
+  const Figures cpu = figures(st.compute_time());
   std::printf(
       "  steps %llu, overruns %llu, skipped periods %llu, estimator steps %llu, held %llu\n",
       static_cast<unsigned long long>(steps),
@@ -228,10 +215,10 @@ int main(int argc, char** argv) {
   print("loop wake-up latency", lat);
   Figures cyc;
   std::string cmd;
-  std::vector<std::uint64_t> cyc_bins;
+  rt::Histogram cyc_hist(1000, static_cast<std::size_t>(cfg.loop.histogram_bins));
   const bool have_cyc =
       run_cyclictest(cfg.loop.rt_priority, period_us, loops,
-                     static_cast<std::size_t>(cfg.loop.histogram_bins), cyc, cyc_bins, cmd);
+                     static_cast<std::size_t>(cfg.loop.histogram_bins), cyc, cyc_hist, cmd);
   if (have_cyc) {
     print("cyclictest latency", cyc);
     std::printf("  (%s)\n", cmd.c_str());
@@ -255,10 +242,10 @@ int main(int argc, char** argv) {
   for (double lo = 0.0; lo < 100.0; lo += 5.0) {
     std::printf("    [%3.0f, %3.0f)  %7.3f %%  %7.3f %%\n", lo, lo + 5.0,
                 share(st.wake_latency().bins(), w_us, lo, lo + 5.0),
-                have_cyc ? share(cyc_bins, 1.0, lo, lo + 5.0) : 0.0);
+                have_cyc ? share(cyc_hist.bins(), 1.0, lo, lo + 5.0) : 0.0);
   }
   std::printf("    [100,  inf)  %7.3f %%  %7.3f %%\n",
               share(st.wake_latency().bins(), w_us, 100.0, 1e12),
-              have_cyc ? share(cyc_bins, 1.0, 100.0, 1e12) : 0.0);
+              have_cyc ? share(cyc_hist.bins(), 1.0, 100.0, 1e12) : 0.0);
   return 0;
 }

@@ -5,6 +5,7 @@
 //
 // Exit codes: 0 replayed; 1 the session log, the artefact or the loop refused (message on
 // stderr); 2 bad options or configuration.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,8 +49,6 @@ struct Columns {
   std::vector<std::uint8_t> s_overall, s_level, s_latched, s_changed;
   std::vector<rt::GuardEvent> events;
   std::vector<rt::HealthRecord> health;
-  std::vector<rt::GuardStatus> status;  // kept for the CSV
-  std::vector<rt::Telemetry> tel_csv;   // scalars only used
 };
 
 std::string g9(double v) {
@@ -78,18 +77,17 @@ bool write_csv(const std::string& dir, const Columns& c, std::string& err) {
                "cylinder_pressure_Pa,film_ratio_min,film_ratio_node,asperity_share,"
                "friction_power_W,wear_rate_max_m_per_s,bore_wear_max_m,surface_temperature_max_K,"
                "through_wall_delta_K,stress_ratio,heating_rate_K_per_s,risk_index,guard_level\n");
-  for (const rt::Telemetry& r : c.tel_csv) {
-    std::fprintf(t, "%llu,%s,%s,%s,%s,%s,%s,%s,%s,%u,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n",
-                 static_cast<unsigned long long>(r.step), g9(r.time_ns * 1e-9).c_str(),
-                 g9(r.crank_deg).c_str(), g9(r.speed_rpm).c_str(),
-                 rt::tracker_status_name(r.tracker), rt::estimate_status_name(r.estimate),
-                 rt::pressure_source_name(r.pressure_source), g9(r.cylinder_pressure_Pa).c_str(),
-                 g9(r.film_ratio_min).c_str(), static_cast<unsigned>(r.film_ratio_node),
-                 g9(r.asperity_share).c_str(), g9(r.friction_power_W).c_str(),
-                 g9(r.wear_rate_max_m_per_s).c_str(), g9(r.bore_wear_max_m).c_str(),
-                 g9(r.surface_temperature_max_K).c_str(), g9(r.through_wall_delta_K).c_str(),
-                 g9(r.stress_ratio).c_str(), g9(r.heating_rate_K_per_s).c_str(),
-                 g9(r.risk_index).c_str(), rt::guard_level_name(r.guard_level));
+  for (std::size_t k = 0; k < c.t_time.size(); ++k) {
+    std::fprintf(t, "%d,%s,%s,%s,%s,%s,%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", c.t_step[k],
+                 g9(c.t_time[k]).c_str(), g9(c.t_crank[k]).c_str(), g9(c.t_speed[k]).c_str(),
+                 rt::tracker_status_name(static_cast<rt::TrackerStatus>(c.t_tracker[k])),
+                 rt::estimate_status_name(static_cast<rt::EstimateStatus>(c.t_estimate[k])),
+                 rt::pressure_source_name(static_cast<rt::PressureSource>(c.t_source[k])),
+                 g9(c.t_p[k]).c_str(), g9(c.t_ratio[k]).c_str(), c.t_ratio_node[k],
+                 g9(c.t_share[k]).c_str(), g9(c.t_power[k]).c_str(), g9(c.t_wear[k]).c_str(),
+                 g9(c.t_bore_wear[k]).c_str(), g9(c.t_ts[k]).c_str(), g9(c.t_dt[k]).c_str(),
+                 g9(c.t_stress[k]).c_str(), g9(c.t_rate[k]).c_str(), g9(c.t_risk[k]).c_str(),
+                 rt::guard_level_name(static_cast<rt::GuardLevel>(c.t_level[k])));
   }
   std::fclose(t);
   std::FILE* e = open("events.csv");
@@ -108,11 +106,14 @@ bool write_csv(const std::string& dir, const Columns& c, std::string& err) {
   std::fprintf(s, "step,time_s,overall,changed");
   for (std::size_t q = 0; q < rt::kQuantityCount; ++q) std::fprintf(s, ",%s", rt::quantity_name(q));
   std::fprintf(s, "\n");
-  for (const rt::GuardStatus& x : c.status) {
-    std::fprintf(s, "%llu,%s,%s,%d", static_cast<unsigned long long>(x.step),
-                 g9(x.time_ns * 1e-9).c_str(), rt::guard_level_name(x.overall), x.changed ? 1 : 0);
+  for (std::size_t k = 0; k < c.s_time.size(); ++k) {
+    std::fprintf(s, "%d,%s,%s,%d", c.s_step[k], g9(c.s_time[k]).c_str(),
+                 rt::guard_level_name(static_cast<rt::GuardLevel>(c.s_overall[k])),
+                 static_cast<int>(c.s_changed[k]));
     for (std::size_t q = 0; q < rt::kQuantityCount; ++q) {
-      std::fprintf(s, ",%s%s", rt::guard_level_name(x.level[q]), x.latched[q] ? "*" : "");
+      const std::size_t i = k * rt::kQuantityCount + q;
+      std::fprintf(s, ",%s%s", rt::guard_level_name(static_cast<rt::GuardLevel>(c.s_level[i])),
+                   c.s_latched[i] != 0 ? "*" : "");
     }
     std::fprintf(s, "\n");
   }
@@ -234,9 +235,7 @@ int run_replay(const ReplayOptions& o) {
     return 1;
   }
   Columns c;
-  c.nodes = loop.estimator().ring().h_min_m().size() > 0
-                ? static_cast<int>(loop.estimator().ring().h_min_m().size())
-                : 0;
+  c.nodes = static_cast<int>(loop.estimator().ring().h_min_m().size());
   rt::ReplaySinks sinks;
   sinks.telemetry = [&c](const rt::Telemetry& r) {
     c.t_step.push_back(static_cast<std::int32_t>(r.step));
@@ -267,9 +266,6 @@ int run_replay(const ReplayOptions& o) {
     c.t_risk_node.push_back(r.risk_node);
     c.t_thermal.push_back(static_cast<std::uint8_t>(r.thermal));
     c.t_level.push_back(static_cast<std::uint8_t>(r.guard_level));
-    rt::Telemetry s = r;  // the CSV needs the scalars only
-    s.nodes = 0;
-    c.tel_csv.push_back(s);
   };
   sinks.status = [&c](const rt::GuardStatus& s) {
     c.s_step.push_back(static_cast<std::int32_t>(s.step));
@@ -280,7 +276,6 @@ int run_replay(const ReplayOptions& o) {
       c.s_latched.push_back(s.latched[q] ? 1 : 0);
     }
     c.s_changed.push_back(s.changed ? 1 : 0);
-    c.status.push_back(s);
   };
   sinks.health = [&c](const rt::HealthRecord& h) { c.health.push_back(h); };
   sinks.event = [&c](const rt::GuardEvent& e) { c.events.push_back(e); };
@@ -311,8 +306,8 @@ int run_replay(const ReplayOptions& o) {
     }
   }
   const double sim_s = static_cast<double>(r.steps) * static_cast<double>(loop.period_ns()) * 1e-9;
-  std::size_t worst = 0;
-  for (const auto& s : c.status) worst = std::max(worst, static_cast<std::size_t>(s.overall));
+  const std::uint8_t worst =
+      c.s_overall.empty() ? 0 : *std::max_element(c.s_overall.begin(), c.s_overall.end());
   std::printf(
       "replayed %s: %llu samples, %llu steps of %.0f us = %.3f s of session in %.2f s "
       "(%.0fx real time)\n",
@@ -322,9 +317,10 @@ int run_replay(const ReplayOptions& o) {
   std::printf(
       "  %zu telemetry records, %zu guard status records, %zu guard events; worst level "
       "%s; final level %s\n",
-      c.t_time.size(), c.status.size(), c.events.size(),
+      c.t_time.size(), c.s_time.size(), c.events.size(),
       rt::guard_level_name(static_cast<rt::GuardLevel>(worst)),
-      c.status.empty() ? "-" : rt::guard_level_name(c.status.back().overall));
+      c.s_overall.empty() ? "-"
+                          : rt::guard_level_name(static_cast<rt::GuardLevel>(c.s_overall.back())));
   std::printf("  written %s%s%s\n", o.output.c_str(), o.csv_dir.empty() ? "" : " and CSV in ",
               o.csv_dir.c_str());
   return 0;

@@ -232,7 +232,8 @@ class Loop {
   }
 
   // Read from the RT thread itself, or from another thread while it is not running (tests,
-  // replay, after stop).
+  // replay, after stop). guard(), stats() and input_counters() exist from the first
+  // activate(); the others from configure().
   [[nodiscard]] const Telemetry& last_telemetry() const noexcept { return tel_; }
   [[nodiscard]] const Guard& guard() const noexcept { return *guard_; }
   [[nodiscard]] const LoopStats& stats() const noexcept { return *stats_; }
@@ -254,7 +255,6 @@ class Loop {
  private:
   void step_at(std::int64_t now_ns) noexcept;
   [[nodiscard]] double measured_pressure_Pa(double crank_deg, bool& ok) const noexcept;
-  void fill_telemetry(std::int64_t now_ns, const CrankEstimate& ce) noexcept;
   void fail(const std::string& why);
   [[nodiscard]] std::size_t ir_zone_count() const noexcept;
 
