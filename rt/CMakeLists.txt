@@ -13,6 +13,8 @@ add_library(ringguard_rt STATIC
   src/guard.cpp
   src/loop.cpp
   src/session_log.cpp
+  src/wear_state.cpp
+  src/record_csv.cpp
 )
 add_library(ringguard::rt ALIAS ringguard_rt)
 target_include_directories(ringguard_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

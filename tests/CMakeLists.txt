@@ -41,4 +41,5 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(hil)
 add_subdirectory(bench)

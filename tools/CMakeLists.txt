@@ -35,13 +35,23 @@ target_compile_definitions(ringguard PRIVATE
   RINGGUARD_DEFAULT_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/configs/optical_engine.toml")
 ringguard_warnings(ringguard)
 
-# The daemon: rt + bus + models only, never offline (ARCHITECTURE.md).
+# The daemon: rt + bus + models (+ the TOML reader) only, never offline (ARCHITECTURE.md).
+# Its default engine is the optical engine's configuration, embedded at build time.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/optical_engine.toml RINGGUARD_EMBEDDED_TOML)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/configs/optical_engine.toml)
+configure_file(ringguardd/embedded_config.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_config.hpp @ONLY)
 add_executable(ringguardd
   ringguardd/main.cpp
+  ringguardd/daemon.cpp
+  ringguardd/sd_notify.cpp
+  ringguardd/session_record.cpp
 )
-target_include_directories(ringguardd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(ringguardd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
+                                              ${CMAKE_CURRENT_SOURCE_DIR}/ringguardd)
 target_link_libraries(ringguardd PRIVATE ringguard::rt ringguard::bus ringguard::models
-                                         CLI11::CLI11)
+                                         ringguard::config CLI11::CLI11)
 ringguard_warnings(ringguardd)
 
 # The daemon must never link the offline solvers (ARCHITECTURE.md): fail the configure if a

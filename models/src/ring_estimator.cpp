@@ -262,6 +262,21 @@ void RingEstimator::reset_wear() noexcept {
   std::fill(ring_wear_.begin(), ring_wear_.end(), 0.0);
 }
 
+bool RingEstimator::set_wear(std::span<const double> bore_wear_m,
+                             std::span<const double> ring_wear_m) noexcept {
+  if (bore_wear_m.size() != bore_wear_.size() || ring_wear_m.size() != ring_wear_.size()) {
+    return false;
+  }
+  const auto good = [](double x) { return std::isfinite(x) && x >= 0.0; };
+  if (!std::all_of(bore_wear_m.begin(), bore_wear_m.end(), good) ||
+      !std::all_of(ring_wear_m.begin(), ring_wear_m.end(), good)) {
+    return false;
+  }
+  std::copy(bore_wear_m.begin(), bore_wear_m.end(), bore_wear_.begin());
+  std::copy(ring_wear_m.begin(), ring_wear_m.end(), ring_wear_.begin());
+  return true;
+}
+
 void RingEstimator::reset_film() noexcept {
   steps_done_ = 0;
   std::fill(reaction_.begin(), reaction_.end(), 0.0);

@@ -221,8 +221,36 @@ bool Loop::activate() {
   step_ = 0;
   last_reset_ = ResetStatus::kNothingLatched;
   last_command_seq_ = 0;
+  running_s_ = 0.0;
+  wear_copy_at_ = 0;
+  cycles_done_.store(0, std::memory_order_relaxed);
+  try {
+    wear_snapshots_.resize(static_cast<std::size_t>(est_->ring().ring_wear_m().size()),
+                           est_->ring().bore_wear_m().size() /
+                               std::max<std::size_t>(est_->ring().ring_wear_m().size(), 1));
+  } catch (const std::exception& e) {
+    fail(std::string("activating the loop: ") + e.what());
+    return false;
+  }
   deadline_ns_ = clock_.now_ns() + period_ns_;
   state_ = LoopState::kActive;
+  return true;
+}
+
+bool Loop::restore_wear(const WearState& s, std::string& error) {
+  if (state_ != LoopState::kActive || step_ != 0) {
+    error = "wear can be restored only into an active loop before its first step";
+    return false;
+  }
+  if (!(std::isfinite(s.running_s) && s.running_s >= 0.0) ||
+      !est_->ring().set_wear(s.bore_wear_m, s.ring_wear_m)) {
+    error = "the wear state (" + std::to_string(s.ring_wear_m.size()) + " nodes, " +
+            std::to_string(s.bore_wear_m.size()) + " bore values) does not fit this estimator (" +
+            std::to_string(est_->ring().ring_wear_m().size()) + " nodes, " +
+            std::to_string(est_->ring().bore_wear_m().size()) + " bore values)";
+    return false;
+  }
+  running_s_ = s.running_s;
   return true;
 }
 
@@ -359,10 +387,12 @@ void Loop::step_at(std::int64_t now_ns) noexcept {
         break;
     }
     ++counters_.estimator_steps;
+    if (ce.speed_rpm() >= kRunningRpm) running_s_ += dt_s;
   } else {
     was_held_ = true;
     ++counters_.held_steps;
   }
+  copy_wear_piece(now_ns);
   // 5. Guard quantities.
   const models::RingEstimator& ring = est_->ring();
   const bool ring_valid = est_status == EstimateStatus::kOk ||
@@ -494,7 +524,32 @@ bool Loop::cycle() noexcept {
   const std::int64_t end = clock_.now_ns();
   const StepVerdict v = stats_->record_step(deadline_ns_, wake, end);
   deadline_ns_ = v.next_deadline_ns;
+  cycles_done_.fetch_add(1, std::memory_order_relaxed);
   return true;
+}
+
+void Loop::copy_wear_piece(std::int64_t now_ns) noexcept {
+  const auto bore = est_->ring().bore_wear_m();
+  const auto ring = est_->ring().ring_wear_m();
+  WearSnapshot& b = wear_snapshots_.back();
+  if (b.bore_wear_m.size() != bore.size() || b.ring_wear_m.size() != ring.size()) return;
+  const std::size_t total = bore.size() + ring.size();
+  const std::size_t end = std::min(wear_copy_at_ + kWearCopyPerStep, total);
+  for (std::size_t k = wear_copy_at_; k < end; ++k) {
+    if (k < bore.size()) {
+      b.bore_wear_m[k] = bore[k];
+    } else {
+      b.ring_wear_m[k - bore.size()] = ring[k - bore.size()];
+    }
+  }
+  wear_copy_at_ = end;
+  if (wear_copy_at_ == total) {  // complete: stamp and hand over
+    b.step = step_;
+    b.time_ns = now_ns;
+    b.running_s = running_s_;
+    wear_snapshots_.publish();
+    wear_copy_at_ = 0;
+  }
 }
 
 std::uint64_t Loop::run(const std::atomic<bool>& stop) noexcept {

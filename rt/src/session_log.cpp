@@ -1,8 +1,10 @@
 // Session logs and deterministic replay (session_log.hpp).
 #include "ringguard/rt/session_log.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -176,6 +178,76 @@ SessionLogResult read_session_log(const std::string& path) {
   std::ostringstream ss;
   ss << f.rdbuf();
   return parse_session_log(ss.str(), path);
+}
+
+namespace {
+void append_number(std::string& out, double v) {
+  char b[32];
+  if (std::isnan(v)) {
+    out += " nan";
+  } else if (std::isinf(v)) {
+    out += v > 0.0 ? " inf" : " -inf";
+  } else {
+    std::snprintf(b, sizeof b, " %.17g", v);
+    out += b;
+  }
+}
+void append_time(std::string& out, std::int64_t origin_ns, std::int64_t t_ns) {
+  char b[32];
+  const std::int64_t d = std::max<std::int64_t>(t_ns - origin_ns, 0);
+  // Whole nanoseconds as seconds with nine decimals: exact back to the nanosecond.
+  std::snprintf(b, sizeof b, "%lld.%09lld", static_cast<long long>(d / 1000000000),
+                static_cast<long long>(d % 1000000000));
+  out += b;
+}
+}  // namespace
+
+std::string session_log_header() { return "ringguard-session 1\n"; }
+
+void append_session_line(std::string& out, std::int64_t origin_ns, const EncoderSample& s) {
+  append_time(out, origin_ns, s.time_ns);
+  out += " crank";
+  append_number(out, s.angle_deg);
+  out += '\n';
+}
+
+void append_session_line(std::string& out, std::int64_t origin_ns, SessionChannel channel,
+                         const ScalarSample& s) {
+  append_time(out, origin_ns, s.time_ns);
+  out += ' ';
+  out += session_channel_name(channel);
+  append_number(out, s.value);
+  out += '\n';
+}
+
+void append_session_line(std::string& out, std::int64_t origin_ns, const PressureBlock& s) {
+  append_time(out, origin_ns, s.time_ns);
+  out += " pressure";
+  const std::size_t n = std::min<std::size_t>(s.count, kMaxPressureSamples);
+  for (std::size_t k = 0; k < n; ++k) {
+    append_number(out, s.crank_deg[k]);
+    append_number(out, s.pressure_Pa[k]);
+  }
+  out += '\n';
+}
+
+void append_session_line(std::string& out, std::int64_t origin_ns, const IrFrame& s) {
+  append_time(out, origin_ns, s.time_ns);
+  out += " ir";
+  const std::size_t n = std::min<std::size_t>(s.count, kMaxIrZones);
+  for (std::size_t k = 0; k < n; ++k) append_number(out, s.zone_K[k]);
+  out += '\n';
+}
+
+void append_session_line(std::string& out, std::int64_t origin_ns, const OperatorCommand& s) {
+  if (s.code != CommandCode::kResetGuard) {
+    out += "# command " + std::to_string(s.sequence) + " (not a reset) at ";
+    append_time(out, origin_ns, s.time_ns);
+    out += '\n';
+    return;
+  }
+  append_time(out, origin_ns, s.time_ns);
+  out += " command " + std::to_string(s.sequence) + " reset\n";
 }
 
 void publish(const SessionLog& log, const SessionEntry& e, InputMailbox& mb) noexcept {

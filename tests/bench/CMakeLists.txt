@@ -51,3 +51,6 @@ target_link_libraries(ringguard_bench_loop_latency PRIVATE ringguard::rt ringgua
 target_compile_definitions(ringguard_bench_loop_latency PRIVATE
                            RINGGUARD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 ringguard_warnings(ringguard_bench_loop_latency)
+
+# The bus room (issue 8).
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench_bus_can.cmake)

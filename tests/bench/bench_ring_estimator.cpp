@@ -70,8 +70,9 @@ void run(benchmark::State& state, bool coupled) {
     return est.step(in);
   };
   for (int w = 0; w < 3 * steps_per_cycle; ++w) (void)one();
-  std::vector<double> us;
+  std::vector<double> us, ev;
   us.reserve(1 << 20);
+  ev.reserve(1 << 20);
   long evals = 0, its = 0, n = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -80,12 +81,15 @@ void run(benchmark::State& state, bool coupled) {
     benchmark::DoNotOptimize(st);
     if (us.size() < us.capacity())
       us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    if (ev.size() < ev.capacity()) ev.push_back(est.local_evaluations());
     evals += est.local_evaluations();
     its += est.coupling_iterations();
     ++n;
   }
   std::sort(us.begin(), us.end());
+  std::sort(ev.begin(), ev.end());
   auto q = [&](double f) { return us[static_cast<std::size_t>(f * (us.size() - 1))]; };
+  auto qe = [&](double f) { return ev[static_cast<std::size_t>(f * (ev.size() - 1))]; };
   state.counters["median_us"] = q(0.5);
   state.counters["p99_us"] = q(0.99);
   state.counters["p999_us"] = q(0.999);
@@ -94,6 +98,8 @@ void run(benchmark::State& state, bool coupled) {
   state.counters["coupling_its"] = static_cast<double>(its) / static_cast<double>(n);
   std::printf("%s: %zu steps timed: median %.2f us, p99 %.2f us, p99.9 %.2f us, max %.2f us\n",
               coupled ? "coupled" : "uncoupled", us.size(), q(0.5), q(0.99), q(0.999), us.back());
+  std::printf("  section evaluations per step: median %.0f, p99 %.0f, p99.9 %.0f, max %.0f\n",
+              qe(0.5), qe(0.99), qe(0.999), ev.back());
 }
 
 void BM_RingEstimatorStepCoupled(benchmark::State& s) { run(s, true); }

@@ -33,3 +33,12 @@ add_test(NAME cli.change_indication
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_change_indication.py $<TARGET_FILE:ringguard>
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.change_indication PROPERTIES LABELS integration)
+
+# The bus room (issue 8).
+include(${CMAKE_CURRENT_SOURCE_DIR}/bus_can.cmake)
+# The daemon end to end on the host (issue 9): SIGTERM, kill -9, corrupt state, SIGHUP,
+# the systemd notification protocol, the session record.
+add_test(NAME cli.daemon
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py $<TARGET_FILE:ringguardd>
+          $<TARGET_FILE:ringguard> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.daemon PROPERTIES LABELS integration TIMEOUT 300)

@@ -84,6 +84,10 @@ target_compile_definitions(test_artefact PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DE
 ringguard_test(NAME test_loop LABELS unit ONE_PROCESS
   SOURCES test_loop.cpp
   LIBS ringguard::rt ringguard::offline)
+# The daemon's wear state, its snapshot hand-over and the record writers (issue 9).
+ringguard_test(NAME test_wear_state LABELS unit
+  SOURCES test_wear_state.cpp
+  LIBS ringguard::rt)
 ringguard_test(NAME test_artefact_shards LABELS unit ONE_PROCESS
   SOURCES test_artefact_shards.cpp
   LIBS ringguard::rt ringguard::offline)
@@ -100,3 +104,6 @@ ringguard_test(NAME test_ring_estimator LABELS slow
 ringguard_test(NAME test_cylinder_estimator LABELS unit
   SOURCES test_cylinder_estimator.cpp
   LIBS ringguard::offline)
+
+# The bus room (issue 8): CAN and DDS, each in its own list.
+include(${CMAKE_CURRENT_SOURCE_DIR}/bus_can.cmake)

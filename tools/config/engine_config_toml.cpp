@@ -479,6 +479,11 @@ std::vector<std::string> split_csv(const std::string& line) {
 class Loader {
  public:
   explicit Loader(std::string path) : path_(std::move(path)), dir_(fs::path(path_).parent_path()) {}
+  Loader(std::string name, std::string text)
+      : path_(std::move(name)),
+        dir_(fs::current_path()),
+        text_(std::move(text)),
+        from_text_(true) {}
 
   EngineConfig run();
 
@@ -510,6 +515,8 @@ class Loader {
 
   std::string path_;
   fs::path dir_;
+  std::string text_;  // the TOML itself when from_text_ (an embedded configuration)
+  bool from_text_{false};
   std::vector<Problem> problems_;
   std::map<std::string, Origin> origins_;
   std::vector<std::string> spoiled_;
@@ -1317,13 +1324,13 @@ void read_inputs(Section& s, models::InputsConfig& in) {
 
 EngineConfig Loader::run() {
   std::error_code ec;
-  if (!fs::is_regular_file(path_, ec)) {
+  if (!from_text_ && !fs::is_regular_file(path_, ec)) {
     throw ConfigError({path_ + ": cannot read the engine configuration (" +
                        (fs::exists(path_, ec) ? "not a regular file" : "no such file") + ")"});
   }
   toml::table doc;
   try {
-    doc = toml::parse_file(path_);
+    doc = from_text_ ? toml::parse(text_, path_) : toml::parse_file(path_);
   } catch (const toml::parse_error& e) {
     throw ConfigError({path_ + ":" + std::to_string(e.source().begin.line) + ":" +
                        std::to_string(e.source().begin.column) + ": TOML syntax error: " +
@@ -1471,6 +1478,10 @@ ConfigError::ConfigError(std::vector<std::string> problems)
     : std::runtime_error(join_lines(problems)), problems_(std::move(problems)) {}
 
 EngineConfig load_engine_config(const std::string& path) { return Loader(path).run(); }
+
+EngineConfig load_engine_config_text(const std::string& text, const std::string& name) {
+  return Loader(name, text).run();
+}
 
 std::string canonical_text(const models::EngineConfig& c) {
   Canon w;

@@ -47,6 +47,11 @@ class ConfigError : public std::runtime_error {
 /// and cross-field violations (validate()).
 [[nodiscard]] EngineConfig load_engine_config(const std::string& path);
 
+/// The same from TOML text (an embedded configuration); `name` stands for the file in every
+/// message. `{ file = … }` tables are read relative to the current folder.
+[[nodiscard]] EngineConfig load_engine_config_text(const std::string& text,
+                                                   const std::string& name);
+
 /// Every field of `c` that the offline solvers read, one "key = value" a line in a fixed
 /// order, numbers as %.17g (−0 written as 0), enums by their TOML names; starts with a
 /// versioned first line. Two configs have the same text exactly when every such field is

@@ -20,6 +20,7 @@
 #include "progress.hpp"
 #include "ringguard/offline/h5_writer.hpp"
 #include "ringguard/rt/loop.hpp"
+#include "ringguard/rt/record_csv.hpp"
 #include "ringguard/rt/session_log.hpp"
 
 namespace ringguard::cli {
@@ -49,14 +50,10 @@ struct Columns {
   std::vector<std::uint8_t> s_overall, s_level, s_latched, s_changed;
   std::vector<rt::GuardEvent> events;
   std::vector<rt::HealthRecord> health;
+  std::string csv_telemetry, csv_status, csv_events;  // with --csv only
 };
 
-std::string g9(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
+// The CSV files of --csv (rt/record_csv.hpp: the change-indication goldens' format).
 bool write_csv(const std::string& dir, const Columns& c, std::string& err) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -65,60 +62,23 @@ bool write_csv(const std::string& dir, const Columns& c, std::string& err) {
     err = "cannot create " + dir + ": " + ec.message();
     return false;
   }
-  const auto open = [&](const char* name) -> std::FILE* {
+  const auto put = [&](const char* name, const std::string& header, const std::string& body) {
     std::FILE* f = std::fopen((fs::path(dir) / name).c_str(), "w");
-    if (f == nullptr) err = "cannot write " + (fs::path(dir) / name).string();
-    return f;
-  };
-  std::FILE* t = open("telemetry.csv");
-  if (t == nullptr) return false;
-  std::fprintf(t,
-               "step,time_s,crank_deg,speed_rpm,tracker,estimate,pressure_source,"
-               "cylinder_pressure_Pa,film_ratio_min,film_ratio_node,asperity_share,"
-               "friction_power_W,wear_rate_max_m_per_s,bore_wear_max_m,surface_temperature_max_K,"
-               "through_wall_delta_K,stress_ratio,heating_rate_K_per_s,risk_index,guard_level\n");
-  for (std::size_t k = 0; k < c.t_time.size(); ++k) {
-    std::fprintf(t, "%d,%s,%s,%s,%s,%s,%s,%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", c.t_step[k],
-                 g9(c.t_time[k]).c_str(), g9(c.t_crank[k]).c_str(), g9(c.t_speed[k]).c_str(),
-                 rt::tracker_status_name(static_cast<rt::TrackerStatus>(c.t_tracker[k])),
-                 rt::estimate_status_name(static_cast<rt::EstimateStatus>(c.t_estimate[k])),
-                 rt::pressure_source_name(static_cast<rt::PressureSource>(c.t_source[k])),
-                 g9(c.t_p[k]).c_str(), g9(c.t_ratio[k]).c_str(), c.t_ratio_node[k],
-                 g9(c.t_share[k]).c_str(), g9(c.t_power[k]).c_str(), g9(c.t_wear[k]).c_str(),
-                 g9(c.t_bore_wear[k]).c_str(), g9(c.t_ts[k]).c_str(), g9(c.t_dt[k]).c_str(),
-                 g9(c.t_stress[k]).c_str(), g9(c.t_rate[k]).c_str(), g9(c.t_risk[k]).c_str(),
-                 rt::guard_level_name(static_cast<rt::GuardLevel>(c.t_level[k])));
-  }
-  std::fclose(t);
-  std::FILE* e = open("events.csv");
-  if (e == nullptr) return false;
-  std::fprintf(e, "sequence,time_s,crank_deg,quantity,from,to,reason,detail,value,threshold\n");
-  for (const rt::GuardEvent& x : c.events) {
-    std::fprintf(e, "%u,%s,%s,%s,%s,%s,%s,%u,%s,%s\n", x.sequence, g9(x.time_ns * 1e-9).c_str(),
-                 g9(x.crank_deg).c_str(), rt::quantity_name(x.quantity),
-                 rt::guard_level_name(x.from), rt::guard_level_name(x.to),
-                 rt::guard_reason_name(x.reason), static_cast<unsigned>(x.detail),
-                 g9(x.value).c_str(), g9(x.threshold).c_str());
-  }
-  std::fclose(e);
-  std::FILE* s = open("status.csv");
-  if (s == nullptr) return false;
-  std::fprintf(s, "step,time_s,overall,changed");
-  for (std::size_t q = 0; q < rt::kQuantityCount; ++q) std::fprintf(s, ",%s", rt::quantity_name(q));
-  std::fprintf(s, "\n");
-  for (std::size_t k = 0; k < c.s_time.size(); ++k) {
-    std::fprintf(s, "%d,%s,%s,%d", c.s_step[k], g9(c.s_time[k]).c_str(),
-                 rt::guard_level_name(static_cast<rt::GuardLevel>(c.s_overall[k])),
-                 static_cast<int>(c.s_changed[k]));
-    for (std::size_t q = 0; q < rt::kQuantityCount; ++q) {
-      const std::size_t i = k * rt::kQuantityCount + q;
-      std::fprintf(s, ",%s%s", rt::guard_level_name(static_cast<rt::GuardLevel>(c.s_level[i])),
-                   c.s_latched[i] != 0 ? "*" : "");
+    if (f == nullptr) {
+      err = "cannot write " + (fs::path(dir) / name).string();
+      return false;
     }
-    std::fprintf(s, "\n");
-  }
-  std::fclose(s);
-  return true;
+    const bool ok = std::fwrite(header.data(), 1, header.size(), f) == header.size() &&
+                    std::fwrite(body.data(), 1, body.size(), f) == body.size();
+    if (std::fclose(f) != 0 || !ok) {
+      err = "writing " + (fs::path(dir) / name).string() + " failed";
+      return false;
+    }
+    return true;
+  };
+  return put("telemetry.csv", rt::telemetry_csv_header(), c.csv_telemetry) &&
+         put("events.csv", rt::events_csv_header(), c.csv_events) &&
+         put("status.csv", rt::status_csv_header(), c.csv_status);
 }
 
 void write_h5(const ReplayOptions& o, const std::string& hash, const Columns& c,
@@ -237,7 +197,9 @@ int run_replay(const ReplayOptions& o) {
   Columns c;
   c.nodes = static_cast<int>(loop.estimator().ring().h_min_m().size());
   rt::ReplaySinks sinks;
-  sinks.telemetry = [&c](const rt::Telemetry& r) {
+  const bool csv = !o.csv_dir.empty();
+  sinks.telemetry = [&c, csv](const rt::Telemetry& r) {
+    if (csv) rt::append_telemetry_csv(c.csv_telemetry, r);
     c.t_step.push_back(static_cast<std::int32_t>(r.step));
     c.t_time.push_back(static_cast<double>(r.time_ns) * 1e-9);
     c.t_crank.push_back(r.crank_deg);
@@ -267,7 +229,8 @@ int run_replay(const ReplayOptions& o) {
     c.t_thermal.push_back(static_cast<std::uint8_t>(r.thermal));
     c.t_level.push_back(static_cast<std::uint8_t>(r.guard_level));
   };
-  sinks.status = [&c](const rt::GuardStatus& s) {
+  sinks.status = [&c, csv](const rt::GuardStatus& s) {
+    if (csv) rt::append_status_csv(c.csv_status, s);
     c.s_step.push_back(static_cast<std::int32_t>(s.step));
     c.s_time.push_back(static_cast<double>(s.time_ns) * 1e-9);
     c.s_overall.push_back(static_cast<std::uint8_t>(s.overall));
@@ -278,7 +241,10 @@ int run_replay(const ReplayOptions& o) {
     c.s_changed.push_back(s.changed ? 1 : 0);
   };
   sinks.health = [&c](const rt::HealthRecord& h) { c.health.push_back(h); };
-  sinks.event = [&c](const rt::GuardEvent& e) { c.events.push_back(e); };
+  sinks.event = [&c, csv](const rt::GuardEvent& e) {
+    if (csv) rt::append_event_csv(c.csv_events, e);
+    c.events.push_back(e);
+  };
   Progress bar(!o.quiet, "replay");
   sinks.progress = [&bar](std::uint64_t done, std::uint64_t total) {
     bar(static_cast<std::size_t>(done), static_cast<std::size_t>(std::max(done, total)));

@@ -1,12 +1,13 @@
-// ringguardd — the real-time guard daemon (links rt + bus + models, never offline).
-//
-// This build can report what the host allows the real-time loop (--check-host); the loop
-// itself is built in rt/ by issue 7 and the daemon's run mode by issue 9.
+// ringguardd — the real-time guard daemon (links rt + bus + models + the TOML reader, never
+// offline). Run mode: daemon.hpp. --check-host reports what the host allows the RT loop.
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "daemon.hpp"
+#include "embedded_config.hpp"
 #include "ringguard/rt/host_capabilities.hpp"
 #include "ringguard/version.hpp"
 
@@ -36,19 +37,57 @@ int check_host() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ringguardd — real-time oil-film, wear and sapphire-risk guard daemon"};
+  CLI::App app{
+      "ringguardd — real-time oil-film, wear and sapphire-risk guard daemon.\n"
+      "Runs the fixed-step loop on the artefact until SIGTERM/SIGINT (or --duration), "
+      "saves the wear state and writes a session record. SIGHUP re-checks the configuration "
+      "file and reports; nothing is applied while running.\n"
+      "Exit codes: 0 clean stop; 1 refused or failed at run time (artefact, state, record); "
+      "2 bad options, configuration or input log."};
   app.set_version_flag("--version", std::string("ringguardd ") + ringguard::kVersion);
-  bool host = false;
+  ringguard::daemon::DaemonOptions o;
+  const char* env_artefact = std::getenv("RINGGUARD_ARTEFACT");
+  o.artefact_path = env_artefact != nullptr ? env_artefact : "/var/lib/ringguard/optical_engine.h5";
+  o.state_path = "/var/lib/ringguard/wear_state.bin";
+  o.record_root = "/var/lib/ringguard/sessions";
+  bool host = false, print_config = false, no_state = false, no_record = false;
   app.add_flag("--check-host", host,
                "report what this host permits the real-time loop (SCHED_FIFO, mlockall, CPUs)");
+  app.add_flag("--print-default-config", print_config,
+               "print the embedded optical-engine configuration (TOML) and exit");
+  app.add_option("-c,--config", o.config_path,
+                 "engine configuration (TOML); default: the embedded optical engine "
+                 "(--print-default-config shows it)");
+  app.add_option("-a,--artefact", o.artefact_path,
+                 "artefact made from this configuration by `ringguard tables` (default "
+                 "$RINGGUARD_ARTEFACT, else /var/lib/ringguard/optical_engine.h5)");
+  app.add_option("--state", o.state_path,
+                 "wear state file: restored at start, saved every --state-interval and at stop")
+      ->capture_default_str();
+  app.add_flag("--no-state", no_state, "keep no wear state (tests)");
+  app.add_option("--state-interval", o.state_interval_s, "seconds between wear-state saves")
+      ->check(CLI::Range(0.1, 86400.0))
+      ->capture_default_str();
+  app.add_option("--record", o.record_root,
+                 "folder for session records (one sub-folder per run, named by its UTC start)")
+      ->capture_default_str();
+  app.add_flag("--no-record", no_record, "write no session record");
+  app.add_option("-i,--input", o.input_log,
+                 "input source: a session log (rt/session_log.hpp) played on the wall clock");
+  app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until a signal)")
+      ->check(CLI::Range(0.0, 1e9));
+  app.add_flag("-q,--quiet", o.quiet, "print only warnings and errors");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (host) return check_host();
-  std::fprintf(stderr,
-               "ringguardd: this build has no run mode yet (the real-time loop is issue 7); "
-               "use --check-host or --help\n");
-  return 2;
+  if (print_config) {
+    std::fputs(ringguard::daemon::kEmbeddedConfigToml, stdout);
+    return 0;
+  }
+  if (no_state) o.state_path.clear();
+  if (no_record) o.record_root.clear();
+  return ringguard::daemon::run_daemon(o);
 }

@@ -180,6 +180,9 @@ class RingEstimator {
   bool set_bore_temperature(std::span<const double> bore_temperature_K) noexcept;
   /// Clears the accumulated wear (bore and ring).
   void reset_wear() noexcept;
+  /// Sets the accumulated wear (a restored state): bore N×M and ring N values, each finite
+  /// and ≥ 0 (m). Returns false (nothing changed) on a wrong size or a bad value.
+  bool set_wear(std::span<const double> bore_wear_m, std::span<const double> ring_wear_m) noexcept;
   /// Forgets the film history (next step starts like the first: uncoupled, no squeeze).
   void reset_film() noexcept;
   /// Sets the film history to h (N values, m, > 0): the next step squeezes from it. Returns

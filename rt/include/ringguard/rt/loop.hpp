@@ -70,6 +70,7 @@
 #include "ringguard/rt/inputs.hpp"
 #include "ringguard/rt/loop_stats.hpp"
 #include "ringguard/rt/spsc_queue.hpp"
+#include "ringguard/rt/wear_state.hpp"
 
 namespace ringguard::rt {
 
@@ -208,12 +209,31 @@ class Loop {
   bool activate();
   /// kActive → kConfigured (false in any other state).
   bool deactivate() noexcept;
+  /// A restored state (wear_state.hpp) into the fresh estimator: only when active and before
+  /// the first cycle. False, nothing changed, with `error` set when the state does not fit
+  /// (grid sizes, a bad value) or the loop is not in that state. The configuration hash is
+  /// the caller's to check (wear_state_mismatch).
+  bool restore_wear(const WearState& s, std::string& error);
 
   /// One iteration: sleep to the deadline, step, statistics (file comment). False when not
   /// active (nothing done).
   bool cycle() noexcept;
   /// cycle() until `stop` is true; returns the steps done.
   std::uint64_t run(const std::atomic<bool>& stop) noexcept;
+  /// Cycles completed since activate(), readable from any thread (the watchdog's proof of
+  /// progress).
+  [[nodiscard]] std::uint64_t cycles_done() const noexcept {
+    return cycles_done_.load(std::memory_order_relaxed);
+  }
+  /// Snapshots of the accumulated wear and running time for the state saver (one reader),
+  /// refreshed by the RT thread continuously: kWearCopyPerStep values a step, so each
+  /// published map was copied over the last ⌈(N·M + N)/kWearCopyPerStep⌉ steps (22 at
+  /// 91 × 120: 2.2 ms) and no value in it is older than that; wear only grows, so a saved
+  /// snapshot never over-states it.
+  [[nodiscard]] WearSnapshots& wear_snapshots() noexcept { return wear_snapshots_; }
+  /// Engine running time (tracker valid, speed ≥ kRunningRpm), restored + this run (s).
+  [[nodiscard]] double running_s() const noexcept { return running_s_; }
+  static constexpr std::size_t kWearCopyPerStep = 512;
 
   [[nodiscard]] LoopState state() const noexcept { return state_; }
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
@@ -257,6 +277,7 @@ class Loop {
   [[nodiscard]] double measured_pressure_Pa(double crank_deg, bool& ok) const noexcept;
   void fail(const std::string& why);
   [[nodiscard]] std::size_t ir_zone_count() const noexcept;
+  void copy_wear_piece(std::int64_t now_ns) noexcept;
 
   Clock& clock_;
   LoopQueueSizes sizes_;
@@ -302,6 +323,10 @@ class Loop {
   std::uint32_t last_command_seq_{0};
   StepHook hook_{nullptr};
   void* hook_context_{nullptr};
+  std::atomic<std::uint64_t> cycles_done_{0};
+  WearSnapshots wear_snapshots_;
+  std::size_t wear_copy_at_{0};  // next value of the snapshot being filled (bore, then ring)
+  double running_s_{0.0};
 };
 
 /// What prepare_rt_thread() could do. Each false item has its reason in `warnings`.

@@ -78,6 +78,18 @@ struct SessionLogResult {
 /// The same from text (`name` is used in messages).
 [[nodiscard]] SessionLogResult parse_session_log(const std::string& text, const std::string& name);
 
+/// The writer: the header line ("ringguard-session 1\n") and one line per sample, its time
+/// taken as (sample.time_ns − origin_ns) s (negative times written as 0), every number as
+/// %.17g (read back exactly; NaN and ±inf as "nan", "inf", "-inf"). A command that is not a
+/// reset is written as a comment (the format has no other command).
+[[nodiscard]] std::string session_log_header();
+void append_session_line(std::string& out, std::int64_t origin_ns, const EncoderSample& s);
+void append_session_line(std::string& out, std::int64_t origin_ns, SessionChannel scalar_channel,
+                         const ScalarSample& s);  ///< speed, oil, coolant or film
+void append_session_line(std::string& out, std::int64_t origin_ns, const PressureBlock& s);
+void append_session_line(std::string& out, std::int64_t origin_ns, const IrFrame& s);
+void append_session_line(std::string& out, std::int64_t origin_ns, const OperatorCommand& s);
+
 /// Publishes one entry into the mailbox.
 void publish(const SessionLog& log, const SessionEntry& e, InputMailbox& mailbox) noexcept;
 

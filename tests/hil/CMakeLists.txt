@@ -1,0 +1,14 @@
+# hil: real SocketCAN inside the QEMU microVM (issue 8).
+include(${CMAKE_CURRENT_SOURCE_DIR}/can.cmake OPTIONAL)
+
+# The harness itself (tests/hil/run-in-vm, README.md here). Each VM run is a few seconds of
+# TCG boot, so the checks are packed into few runs; the VMs may run in parallel (ctest -j).
+set(RG_HIL_PY /usr/bin/python3)  # Debian's: sees python3-can on the host side too
+set(RG_RUN_IN_VM ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm)
+add_test(NAME hil.vm_vcan
+  COMMAND ${RG_HIL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_vm_vcan.py ${RG_RUN_IN_VM})
+add_test(NAME hil.vm_exit_codes
+  COMMAND ${RG_HIL_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_vm_exit_codes.py ${RG_RUN_IN_VM})
+# TIMEOUT well above the runs' own --timeout, so the harness reports a hang, not ctest.
+set_tests_properties(hil.vm_vcan PROPERTIES LABELS hil TIMEOUT 300)
+set_tests_properties(hil.vm_exit_codes PROPERTIES LABELS hil TIMEOUT 600)

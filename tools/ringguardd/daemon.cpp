@@ -1,0 +1,484 @@
+#include "daemon.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "config/engine_config_toml.hpp"
+#include "embedded_config.hpp"
+#include "ringguard/rt/clock.hpp"
+#include "ringguard/rt/loop.hpp"
+#include "ringguard/rt/session_log.hpp"
+#include "ringguard/rt/wear_state.hpp"
+#include "sd_notify.hpp"
+#include "session_record.hpp"
+
+namespace ringguard::daemon {
+
+namespace {
+
+bool g_quiet = false;
+
+[[gnu::format(printf, 1, 2)]] void say(const char* fmt, ...) {
+  if (g_quiet) return;
+  std::va_list ap;
+  va_start(ap, fmt);
+  std::fputs("ringguardd: ", stderr);
+  std::vfprintf(stderr, fmt, ap);
+  std::fputc('\n', stderr);
+  va_end(ap);
+}
+
+[[gnu::format(printf, 1, 2)]] void complain(const char* fmt, ...) {
+  std::va_list ap;
+  va_start(ap, fmt);
+  std::fputs("ringguardd: ", stderr);
+  std::vfprintf(stderr, fmt, ap);
+  std::fputc('\n', stderr);
+  va_end(ap);
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+std::string utc_stamp() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y%m%dT%H%M%SZ", &tm);
+  return b;
+}
+
+bool load(const DaemonOptions& o, models::EngineConfig& cfg) {
+  try {
+    cfg = o.config_path.empty()
+              ? config::load_engine_config_text(kEmbeddedConfigToml, kEmbeddedConfigName)
+              : config::load_engine_config(o.config_path);
+    return true;
+  } catch (const config::ConfigError& e) {
+    complain("the configuration cannot be used:\n%s", e.what());
+    return false;
+  }
+}
+
+// Sleeps to an absolute CLOCK_MONOTONIC time, waking at least every 50 ms to look at `stop`.
+// False when stopped first.
+bool sleep_until(std::int64_t t_ns, const std::atomic<bool>& stop) {
+  while (!stop.load(std::memory_order_relaxed)) {
+    const std::int64_t now = monotonic_ns();
+    if (now >= t_ns) return true;
+    const std::int64_t to = std::min(t_ns, now + 50'000'000);
+    timespec ts{static_cast<time_t>(to / 1000000000), static_cast<long>(to % 1000000000)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  }
+  return false;
+}
+
+// The session-log player: every sample at origin + its time, timestamps moved onto the
+// loop's clock, published and recorded.
+void play(const rt::SessionLog& log, std::int64_t origin_ns, rt::InputMailbox& mb,
+          SessionRecord* rec, const std::atomic<bool>& stop, std::atomic<std::uint64_t>& played) {
+  std::int64_t last_flush = monotonic_ns();
+  for (const rt::SessionEntry& e : log.entries) {
+    if (!sleep_until(origin_ns + e.time_ns, stop)) break;
+    std::string* out = rec != nullptr ? &rec->inputs() : nullptr;
+    const std::int64_t origin = rec != nullptr ? rec->origin_ns() : origin_ns;
+    switch (e.channel) {
+      case rt::SessionChannel::kCrank: {
+        rt::EncoderSample s = log.crank[e.index];
+        s.time_ns += origin_ns;
+        mb.publish_encoder(s);
+        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        break;
+      }
+      case rt::SessionChannel::kSpeed:
+      case rt::SessionChannel::kOil:
+      case rt::SessionChannel::kCoolant:
+      case rt::SessionChannel::kFilm: {
+        rt::ScalarSample s = log.scalar[e.index];
+        s.time_ns += origin_ns;
+        if (e.channel == rt::SessionChannel::kSpeed) mb.publish_speed(s);
+        if (e.channel == rt::SessionChannel::kOil) mb.publish_oil_temperature(s);
+        if (e.channel == rt::SessionChannel::kCoolant) mb.publish_coolant_temperature(s);
+        if (e.channel == rt::SessionChannel::kFilm) mb.publish_supplied_film(s);
+        if (out != nullptr) rt::append_session_line(*out, origin, e.channel, s);
+        break;
+      }
+      case rt::SessionChannel::kPressure: {
+        rt::PressureBlock s = log.pressure[e.index];
+        s.time_ns += origin_ns;
+        mb.publish_cylinder_pressure(s);
+        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        break;
+      }
+      case rt::SessionChannel::kIr: {
+        rt::IrFrame s = log.ir[e.index];
+        s.time_ns += origin_ns;
+        mb.publish_ir(s);
+        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        break;
+      }
+      case rt::SessionChannel::kCommand: {
+        rt::OperatorCommand s = log.command[e.index];
+        s.time_ns += origin_ns;
+        mb.publish_command(s);
+        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        break;
+      }
+    }
+    played.fetch_add(1, std::memory_order_relaxed);
+    const std::int64_t now = monotonic_ns();
+    if (rec != nullptr && now - last_flush > 1'000'000'000) {
+      rec->flush_inputs();
+      last_flush = now;
+    }
+  }
+  if (rec != nullptr) rec->flush_inputs();
+}
+
+// What the output thread shares with main (for STATUS and the summary).
+struct Shared {
+  std::mutex m;
+  rt::GuardLevel level{rt::GuardLevel::kOk};
+  std::uint64_t telemetry{0}, statuses{0}, events{0}, health{0};
+  std::uint64_t overruns{0};
+  std::uint64_t state_saves{0}, state_save_failures{0};
+  double running_s{0.0};
+  std::string last_save_error;
+};
+
+rt::WearState state_from(const rt::WearSnapshot& s, const std::string& hash, std::uint32_t nodes,
+                         std::uint32_t cells) {
+  rt::WearState w;
+  w.config_hash = hash;
+  w.nodes = nodes;
+  w.bore_cells = cells;
+  w.running_s = s.running_s;
+  w.steps = s.step;
+  w.saved_unix_s = static_cast<std::int64_t>(std::time(nullptr));
+  w.bore_wear_m = s.bore_wear_m;
+  w.ring_wear_m = s.ring_wear_m;
+  return w;
+}
+
+}  // namespace
+
+int run_daemon(const DaemonOptions& o) {
+  g_quiet = o.quiet;
+  models::EngineConfig cfg;
+  if (!load(o, cfg)) return 2;
+  const std::string hash = config::config_hash(cfg);
+  const std::string cfg_name = o.config_path.empty() ? kEmbeddedConfigName : o.config_path;
+
+  rt::SessionLog log;
+  if (!o.input_log.empty()) {
+    rt::SessionLogResult r = rt::read_session_log(o.input_log);
+    if (!r.ok) {
+      complain("%s", r.error.c_str());
+      return 2;
+    }
+    log = std::move(r.log);
+  }
+
+  // Signals: blocked in every thread (the mask is inherited), taken by main alone.
+  sigset_t sigs;
+  sigemptyset(&sigs);
+  sigaddset(&sigs, SIGTERM);
+  sigaddset(&sigs, SIGINT);
+  sigaddset(&sigs, SIGHUP);
+  pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+
+  rt::WallClock clock;
+  rt::Loop loop(clock);
+  say("configuration %s (hash %s), artefact %s", cfg_name.c_str(), hash.c_str(),
+      o.artefact_path.c_str());
+  if (!loop.configure(cfg, hash, o.artefact_path)) {
+    complain("%s", loop.error().c_str());
+    return 1;
+  }
+  if (!loop.activate()) {
+    complain("activate: %s", loop.error().c_str());
+    return 1;
+  }
+  const auto nodes = static_cast<std::uint32_t>(loop.estimator().ring().ring_wear_m().size());
+  const auto cells =
+      nodes == 0 ? 0U
+                 : static_cast<std::uint32_t>(loop.estimator().ring().bore_wear_m().size() / nodes);
+
+  // Restore the wear state.
+  if (!o.state_path.empty()) {
+    rt::WearState ws;
+    const rt::WearStateResult r = rt::load_wear_state(o.state_path, ws);
+    switch (r.status) {
+      case rt::WearStateStatus::kMissing:
+        say("%s", r.message.c_str());
+        break;
+      case rt::WearStateStatus::kUnreadable:
+        complain("%s; refusing to start (the wear history would be lost)", r.message.c_str());
+        return 1;
+      case rt::WearStateStatus::kCorrupt: {
+        std::string err;
+        const std::string aside = rt::set_aside_wear_state(o.state_path, err);
+        complain("%s; not trusted, set aside as %s; starting with no accumulated wear",
+                 r.message.c_str(),
+                 aside.empty() ? ("(failed: " + err + ")").c_str() : aside.c_str());
+        if (aside.empty()) return 1;
+        break;
+      }
+      case rt::WearStateStatus::kOk: {
+        const std::string why = rt::wear_state_mismatch(ws, hash, nodes, cells);
+        std::string err;
+        if (!why.empty()) {
+          const std::string aside = rt::set_aside_wear_state(o.state_path, err);
+          complain("%s: %s; set aside as %s; starting with no accumulated wear",
+                   o.state_path.c_str(), why.c_str(), aside.c_str());
+          if (aside.empty()) return 1;
+        } else if (!loop.restore_wear(ws, err)) {
+          complain("%s: %s", o.state_path.c_str(), err.c_str());
+          return 1;
+        } else {
+          say("restored %s", r.message.c_str());
+        }
+        break;
+      }
+    }
+  }
+
+  const std::int64_t origin_ns = clock.now_ns();
+  std::unique_ptr<SessionRecord> rec;
+  if (!o.record_root.empty()) {
+    rec = std::make_unique<SessionRecord>(
+        (std::filesystem::path(o.record_root) / utc_stamp()).string(), origin_ns);
+    if (!rec->ok()) {
+      complain("%s", rec->error().c_str());
+      return 1;
+    }
+    say("session record in %s", rec->folder().c_str());
+  }
+
+  SdNotifier sd;
+  std::atomic<bool> stop_rt{false}, stop_io{false}, rt_ready{false};
+  rt::RtThreadReport report;
+  std::thread rt_thread([&] {
+    report = rt::prepare_rt_thread(cfg.loop);
+    rt_ready.store(true, std::memory_order_release);
+    loop.run(stop_rt);
+  });
+  while (!rt_ready.load(std::memory_order_acquire)) std::this_thread::yield();
+  for (const std::string& w : report.warnings) say("warning: %s", w.c_str());
+
+  Shared shared;
+  std::thread out_thread([&] {
+    const auto period = std::chrono::milliseconds(10);
+    std::int64_t last_flush = monotonic_ns(), last_save = monotonic_ns();
+    rt::Telemetry t;
+    rt::GuardStatus s;
+    rt::GuardEvent e;
+    rt::HealthRecord h;
+    for (;;) {
+      const bool stopping = stop_io.load(std::memory_order_acquire);
+      std::uint64_t nt = 0, ns = 0, ne = 0, nh = 0;
+      rt::GuardLevel level = rt::GuardLevel::kOk;
+      bool have_level = false;
+      std::uint64_t overruns = 0;
+      while (loop.telemetry_queue().try_pop(t)) {
+        if (rec) rec->add(t);
+        ++nt;
+      }
+      while (loop.status_queue().try_pop(s)) {
+        if (rec) rec->add(s);
+        level = s.overall;
+        have_level = true;
+        ++ns;
+      }
+      while (loop.event_queue().try_pop(e)) {
+        if (rec) rec->add(e);
+        say("guard: %s %s → %s (%s, value %.6g)", rt::quantity_name(e.quantity),
+            rt::guard_level_name(e.from), rt::guard_level_name(e.to),
+            rt::guard_reason_name(e.reason), e.value);
+        ++ne;
+      }
+      while (loop.health_queue().try_pop(h)) {
+        if (rec) rec->add(h);
+        overruns = h.loop.overruns;
+        ++nh;
+      }
+      const std::int64_t now = monotonic_ns();
+      if (rec && (now - last_flush >= 1'000'000'000 || stopping)) {
+        rec->flush_outputs();
+        last_flush = now;
+      }
+      // Interval saves from the loop's snapshots (the final save is main's, after the stop).
+      if (!o.state_path.empty() && !stopping &&
+          static_cast<double>(now - last_save) * 1e-9 >= o.state_interval_s) {
+        last_save = now;
+        if (const rt::WearSnapshot* snap = loop.wear_snapshots().latest()) {
+          std::string err;
+          const bool ok =
+              rt::save_wear_state(o.state_path, state_from(*snap, hash, nodes, cells), err);
+          std::lock_guard<std::mutex> g(shared.m);
+          if (ok) {
+            ++shared.state_saves;
+          } else {
+            ++shared.state_save_failures;
+            shared.last_save_error = err;
+          }
+          if (!ok) complain("saving the wear state: %s", err.c_str());
+        }
+      }
+      {
+        std::lock_guard<std::mutex> g(shared.m);
+        shared.telemetry += nt;
+        shared.statuses += ns;
+        shared.events += ne;
+        shared.health += nh;
+        if (have_level) shared.level = level;
+        if (nh > 0) shared.overruns = overruns;
+      }
+      if (stopping) break;
+      std::this_thread::sleep_for(period);
+    }
+  });
+
+  std::atomic<std::uint64_t> played{0};
+  std::thread in_thread;
+  if (!log.entries.empty()) {
+    in_thread =
+        std::thread([&] { play(log, origin_ns, loop.mailbox(), rec.get(), stop_io, played); });
+    say("playing %zu input samples from %s (%.3f s)", log.entries.size(), o.input_log.c_str(),
+        static_cast<double>(log.end_ns()) * 1e-9);
+  } else {
+    say("no input source: every required channel will go stale and the guard fails safe");
+  }
+
+  sd.notify("READY=1\nSTATUS=running");
+  say("running: step %.0f us, %u ring nodes, %u bore cells", cfg.loop.step_period_s * 1e6, nodes,
+      cells);
+
+  // Main: signals, watchdog, status, duration.
+  const std::int64_t start = monotonic_ns();
+  const std::uint64_t wd_ns = sd.watchdog_usec() * 1000 / 2;
+  std::int64_t last_ping = start, last_status = start;
+  std::uint64_t last_cycles = 0;
+  int exit_code = 0;
+  const char* why = "end of --duration";
+  for (;;) {
+    timespec to{0, 100'000'000};
+    siginfo_t info{};
+    const int sig = sigtimedwait(&sigs, &info, &to);
+    if (sig == SIGTERM || sig == SIGINT) {
+      why = sig == SIGTERM ? "SIGTERM" : "SIGINT";
+      break;
+    }
+    if (sig == SIGHUP) {
+      if (o.config_path.empty()) {
+        say("SIGHUP: running on the embedded configuration; nothing to re-read");
+      } else {
+        try {
+          const models::EngineConfig again = config::load_engine_config(o.config_path);
+          const bool same = config::config_hash(again) == hash;
+          say("SIGHUP: %s is valid%s; nothing is applied while running (restart to apply)",
+              o.config_path.c_str(),
+              same ? " and its engine (artefact) part is unchanged"
+                   : ", but its engine part changed: it needs a new artefact");
+        } catch (const config::ConfigError& e) {
+          complain("SIGHUP: %s is not valid now (the running configuration stays):\n%s",
+                   o.config_path.c_str(), e.what());
+        }
+      }
+    }
+    const std::int64_t now = monotonic_ns();
+    const std::uint64_t cycles = loop.cycles_done();
+    if (wd_ns > 0 && cycles > last_cycles && static_cast<std::uint64_t>(now - last_ping) >= wd_ns) {
+      sd.notify("WATCHDOG=1");  // only while the loop makes progress
+      last_ping = now;
+      last_cycles = cycles;
+    }
+    if (now - last_status >= 1'000'000'000) {
+      last_status = now;
+      std::lock_guard<std::mutex> g(shared.m);
+      char b[200];
+      std::snprintf(b, sizeof b, "STATUS=guard %s, %llu steps, %llu overruns, %llu state saves",
+                    rt::guard_level_name(shared.level), static_cast<unsigned long long>(cycles),
+                    static_cast<unsigned long long>(shared.overruns),
+                    static_cast<unsigned long long>(shared.state_saves));
+      sd.notify(b);
+    }
+    if (o.duration_s > 0.0 && static_cast<double>(now - start) * 1e-9 >= o.duration_s) break;
+  }
+
+  // Stop.
+  const std::int64_t t_stop = monotonic_ns();
+  sd.notify("STOPPING=1");
+  say("stopping (%s)", why);
+  stop_io.store(true, std::memory_order_release);
+  if (in_thread.joinable()) in_thread.join();
+  stop_rt.store(true, std::memory_order_release);
+  rt_thread.join();
+  out_thread.join();
+  // The final state from the stopped estimator itself.
+  if (!o.state_path.empty()) {
+    rt::WearSnapshot fin;
+    fin.step = loop.cycles_done();
+    fin.running_s = loop.running_s();
+    const auto b = loop.estimator().ring().bore_wear_m();
+    const auto r = loop.estimator().ring().ring_wear_m();
+    fin.bore_wear_m.assign(b.begin(), b.end());
+    fin.ring_wear_m.assign(r.begin(), r.end());
+    std::string err;
+    if (rt::save_wear_state(o.state_path, state_from(fin, hash, nodes, cells), err)) {
+      ++shared.state_saves;
+      say("wear state saved to %s (%.6f running hours)", o.state_path.c_str(),
+          fin.running_s / 3600.0);
+    } else {
+      complain("saving the final wear state: %s", err.c_str());
+      exit_code = 1;
+    }
+  }
+  const double stop_s = static_cast<double>(monotonic_ns() - t_stop) * 1e-9;
+  const rt::LoopCounters& lc = loop.stats().counters();
+  const rt::GuardLevel final_level = loop.guard().level();
+  if (rec) {
+    rec->flush_outputs();
+    char b[1024];
+    std::snprintf(
+        b, sizeof b,
+        "{\n  \"configuration\": \"%s\",\n  \"config_hash\": \"%s\",\n  \"artefact\": \"%s\",\n"
+        "  \"input\": \"%s\",\n  \"stopped_by\": \"%s\",\n  \"steps\": %llu,\n"
+        "  \"overruns\": %llu,\n  \"skipped_periods\": %llu,\n  \"samples_played\": %llu,\n"
+        "  \"telemetry_records\": %llu,\n  \"status_records\": %llu,\n  \"events\": %llu,\n"
+        "  \"final_guard_level\": \"%s\",\n  \"running_hours\": %.9g,\n  \"state_saves\": %llu,\n"
+        "  \"stop_seconds\": %.6f\n}\n",
+        cfg_name.c_str(), hash.c_str(), o.artefact_path.c_str(), o.input_log.c_str(), why,
+        static_cast<unsigned long long>(lc.steps), static_cast<unsigned long long>(lc.overruns),
+        static_cast<unsigned long long>(lc.skipped_periods),
+        static_cast<unsigned long long>(played.load()),
+        static_cast<unsigned long long>(shared.telemetry),
+        static_cast<unsigned long long>(shared.statuses),
+        static_cast<unsigned long long>(shared.events), rt::guard_level_name(final_level),
+        loop.running_s() / 3600.0, static_cast<unsigned long long>(shared.state_saves), stop_s);
+    if (!rec->write_summary(b)) complain("cannot write session.json in %s", rec->folder().c_str());
+  }
+  loop.deactivate();
+  say("stopped in %.3f s: %llu steps, %llu overruns, guard %s", stop_s,
+      static_cast<unsigned long long>(lc.steps), static_cast<unsigned long long>(lc.overruns),
+      rt::guard_level_name(final_level));
+  return exit_code;
+}
+
+}  // namespace ringguard::daemon
