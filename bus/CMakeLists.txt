@@ -3,6 +3,7 @@
 #   ringguard::bus      E2E protection, the CAN codec (DBC), SocketCAN, candump logs, the
 #                       in-process CAN loopback (Linux headers only)        — can.cmake
 #   ringguard::bus_dds  Cyclone DDS topics (IDL via idlc), QoS, participant, the in-process
+#                       DDS-free loopback                                    — dds.cmake
 add_library(ringguard_bus STATIC
   src/e2e.cpp
 )
@@ -12,3 +13,4 @@ target_compile_features(ringguard_bus PUBLIC cxx_std_20)
 ringguard_warnings(ringguard_bus)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/can.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/dds.cmake)

@@ -15,6 +15,7 @@ add_library(ringguard_rt STATIC
   src/session_log.cpp
   src/wear_state.cpp
   src/record_csv.cpp
+  src/can_map.cpp
 )
 add_library(ringguard::rt ALIAS ringguard_rt)
 target_include_directories(ringguard_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -47,6 +47,7 @@ add_executable(ringguardd
   ringguardd/daemon.cpp
   ringguardd/sd_notify.cpp
   ringguardd/session_record.cpp
+  ringguardd/can_adapter.cpp
 )
 target_include_directories(ringguardd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                               ${CMAKE_CURRENT_SOURCE_DIR}/ringguardd)

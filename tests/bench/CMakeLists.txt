@@ -54,3 +54,4 @@ ringguard_warnings(ringguard_bench_loop_latency)
 
 # The bus room (issue 8).
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench_bus_can.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench_bus_dds.cmake)

@@ -16,6 +16,8 @@
 //       inside the CAN microVM (tests/hil/can_hil.py): SocketCAN send / receive of every
 //       message, receive filters, the outbox, injected error frames → controller state, an
 //       FD frame when the interface allows; writes OUTDIR/sent.json and OUTDIR/ours.log.
+//   ringguard_can_tool inputs OUT.log SECONDS
+//       the test cell's input frames for the daemon HIL test (tests/hil/test_daemon_can.py).
 // Exit status 0 when everything it checks itself passed, 1 otherwise, 2 on usage errors.
 #include <time.h>
 
@@ -766,15 +768,57 @@ int cmd_hil(const std::string& iface, const std::string& outdir) {
 
 }  // namespace
 
+// The test cell's input stream for the daemon HIL test: TC_EngineState every 1 ms at a
+// steady 1500 rpm (crank angle starting at 30°), TC_Temperatures (fluids: oil 353.15 K,
+// coolant 343.15 K) every 10 ms, for `seconds`, times from 1700000000 s, alive counters and
+// CRCs by bus/can_codec.
+int cmd_inputs(const std::string& out, double seconds) {
+  std::vector<LogRecord> recs;
+  const std::int64_t t0 = 1'700'000'000'000'000'000;
+  std::uint8_t c_engine = 0, c_temp = 0;
+  const auto n = static_cast<long>(seconds / 1e-3);
+  for (long k = 0; k <= n; ++k) {
+    const double t = static_cast<double>(k) * 1e-3;
+    LogRecord r;
+    r.time_ns = t0 + k * 1'000'000;
+    r.set_interface("vcan0");
+    EngineStateMsg e;
+    e.counter = c_engine;
+    c_engine = static_cast<std::uint8_t>((c_engine + 1) & 0xF);
+    e.crank_deg = std::fmod(6.0 * 1500.0 * t + 30.0, 720.0);
+    e.speed_rpm = 1500.0;
+    if (encode(e, r.frame) != CanStatus::kOk) return 1;
+    recs.push_back(r);
+    if (k % 10 == 0) {
+      TemperaturesMsg m;
+      m.counter = c_temp;
+      c_temp = static_cast<std::uint8_t>((c_temp + 1) & 0xF);
+      m.group = TemperatureGroup::kFluids;
+      m.oil_K = 353.15;
+      m.coolant_K = 343.15;
+      m.intake_air_K = 303.15;
+      if (encode(m, r.frame) != CanStatus::kOk) return 1;
+      recs.push_back(r);
+    }
+  }
+  std::string err;
+  if (!write_candump_file(out, recs, err)) {
+    std::fprintf(stderr, "%s\n", err.c_str());
+    return 1;
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   const std::string cmd = argc > 1 ? argv[1] : "";
+  if (cmd == "inputs" && argc == 4) return cmd_inputs(argv[2], std::atof(argv[3]));
   if (cmd == "encode-vectors" && argc == 4) return cmd_encode_vectors(argv[2], argv[3]);
   if (cmd == "decode-log" && argc == 4) return cmd_decode_log(argv[2], argv[3]);
   if (cmd == "copy-log" && argc == 4) return cmd_copy_log(argv[2], argv[3]);
   if (cmd == "hil" && argc == 4) return cmd_hil(argv[2], argv[3]);
   std::fprintf(stderr,
                "usage: %s encode-vectors OUT.log OUT.json | decode-log IN.log OUT.json | "
-               "copy-log IN.log OUT.log | hil IFACE OUTDIR\n",
+               "copy-log IN.log OUT.log | hil IFACE OUTDIR | inputs OUT.log SECONDS\n",
                argc > 0 ? argv[0] : "ringguard_can_tool");
   return 2;
 }

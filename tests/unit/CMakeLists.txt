@@ -88,6 +88,10 @@ ringguard_test(NAME test_loop LABELS unit ONE_PROCESS
 ringguard_test(NAME test_wear_state LABELS unit
   SOURCES test_wear_state.cpp
   LIBS ringguard::rt)
+# rt's records onto the CAN messages and the CAN inputs into the mailbox (issue 8).
+ringguard_test(NAME test_can_map LABELS unit
+  SOURCES test_can_map.cpp
+  LIBS ringguard::rt)
 ringguard_test(NAME test_artefact_shards LABELS unit ONE_PROCESS
   SOURCES test_artefact_shards.cpp
   LIBS ringguard::rt ringguard::offline)
@@ -107,3 +111,4 @@ ringguard_test(NAME test_cylinder_estimator LABELS unit
 
 # The bus room (issue 8): CAN and DDS, each in its own list.
 include(${CMAKE_CURRENT_SOURCE_DIR}/bus_can.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bus_dds.cmake)

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <thread>
 
+#include "can_adapter.hpp"
 #include "config/engine_config_toml.hpp"
 #include "embedded_config.hpp"
 #include "ringguard/rt/clock.hpp"
@@ -94,16 +95,17 @@ bool sleep_until(std::int64_t t_ns, const std::atomic<bool>& stop) {
 void play(const rt::SessionLog& log, std::int64_t origin_ns, rt::InputMailbox& mb,
           SessionRecord* rec, const std::atomic<bool>& stop, std::atomic<std::uint64_t>& played) {
   std::int64_t last_flush = monotonic_ns();
+  std::string line;
   for (const rt::SessionEntry& e : log.entries) {
     if (!sleep_until(origin_ns + e.time_ns, stop)) break;
-    std::string* out = rec != nullptr ? &rec->inputs() : nullptr;
     const std::int64_t origin = rec != nullptr ? rec->origin_ns() : origin_ns;
+    line.clear();
     switch (e.channel) {
       case rt::SessionChannel::kCrank: {
         rt::EncoderSample s = log.crank[e.index];
         s.time_ns += origin_ns;
         mb.publish_encoder(s);
-        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        rt::append_session_line(line, origin, s);
         break;
       }
       case rt::SessionChannel::kSpeed:
@@ -116,31 +118,32 @@ void play(const rt::SessionLog& log, std::int64_t origin_ns, rt::InputMailbox& m
         if (e.channel == rt::SessionChannel::kOil) mb.publish_oil_temperature(s);
         if (e.channel == rt::SessionChannel::kCoolant) mb.publish_coolant_temperature(s);
         if (e.channel == rt::SessionChannel::kFilm) mb.publish_supplied_film(s);
-        if (out != nullptr) rt::append_session_line(*out, origin, e.channel, s);
+        rt::append_session_line(line, origin, e.channel, s);
         break;
       }
       case rt::SessionChannel::kPressure: {
         rt::PressureBlock s = log.pressure[e.index];
         s.time_ns += origin_ns;
         mb.publish_cylinder_pressure(s);
-        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        rt::append_session_line(line, origin, s);
         break;
       }
       case rt::SessionChannel::kIr: {
         rt::IrFrame s = log.ir[e.index];
         s.time_ns += origin_ns;
         mb.publish_ir(s);
-        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        rt::append_session_line(line, origin, s);
         break;
       }
       case rt::SessionChannel::kCommand: {
         rt::OperatorCommand s = log.command[e.index];
         s.time_ns += origin_ns;
         mb.publish_command(s);
-        if (out != nullptr) rt::append_session_line(*out, origin, s);
+        rt::append_session_line(line, origin, s);
         break;
       }
     }
+    if (rec != nullptr) rec->append_inputs(line);
     played.fetch_add(1, std::memory_order_relaxed);
     const std::int64_t now = monotonic_ns();
     if (rec != nullptr && now - last_flush > 1'000'000'000) {
@@ -271,6 +274,18 @@ int run_daemon(const DaemonOptions& o) {
     say("session record in %s", rec->folder().c_str());
   }
 
+  std::unique_ptr<CanAdapter> can;
+  if (!o.can_interface.empty()) {
+    can = std::make_unique<CanAdapter>(o.can_interface, loop, rec.get());
+    std::string err;
+    if (!can->open(err)) {
+      complain("%s", err.c_str());
+      return 1;
+    }
+    say("CAN on %s: inputs 0x100/0x101/0x110/0x0A8, outputs 0x0A0/0x0A1/0x180-0x183",
+        o.can_interface.c_str());
+  }
+
   SdNotifier sd;
   std::atomic<bool> stop_rt{false}, stop_io{false}, rt_ready{false};
   rt::RtThreadReport report;
@@ -296,29 +311,34 @@ int run_daemon(const DaemonOptions& o) {
       rt::GuardLevel level = rt::GuardLevel::kOk;
       bool have_level = false;
       std::uint64_t overruns = 0;
-      while (loop.telemetry_queue().try_pop(t)) {
-        if (rec) rec->add(t);
-        ++nt;
-      }
-      while (loop.status_queue().try_pop(s)) {
-        if (rec) rec->add(s);
-        level = s.overall;
-        have_level = true;
-        ++ns;
-      }
-      while (loop.event_queue().try_pop(e)) {
+      while (loop.event_queue().try_pop(e)) {  // first: the reasons of the states below
         if (rec) rec->add(e);
+        if (can) can->on_event(e);
         say("guard: %s %s → %s (%s, value %.6g)", rt::quantity_name(e.quantity),
             rt::guard_level_name(e.from), rt::guard_level_name(e.to),
             rt::guard_reason_name(e.reason), e.value);
         ++ne;
       }
+      while (loop.telemetry_queue().try_pop(t)) {
+        if (rec) rec->add(t);
+        if (can) can->on_telemetry(t);
+        ++nt;
+      }
+      while (loop.status_queue().try_pop(s)) {
+        if (rec) rec->add(s);
+        if (can) can->on_status(s);
+        level = s.overall;
+        have_level = true;
+        ++ns;
+      }
       while (loop.health_queue().try_pop(h)) {
         if (rec) rec->add(h);
+        if (can) can->on_health(h);
         overruns = h.loop.overruns;
         ++nh;
       }
       const std::int64_t now = monotonic_ns();
+      if (can) can->tick(now);
       if (rec && (now - last_flush >= 1'000'000'000 || stopping)) {
         rec->flush_outputs();
         last_flush = now;
@@ -355,6 +375,7 @@ int run_daemon(const DaemonOptions& o) {
     }
   });
 
+  if (can) can->start();
   std::atomic<std::uint64_t> played{0};
   std::thread in_thread;
   if (!log.entries.empty()) {
@@ -362,7 +383,7 @@ int run_daemon(const DaemonOptions& o) {
         std::thread([&] { play(log, origin_ns, loop.mailbox(), rec.get(), stop_io, played); });
     say("playing %zu input samples from %s (%.3f s)", log.entries.size(), o.input_log.c_str(),
         static_cast<double>(log.end_ns()) * 1e-9);
-  } else {
+  } else if (!can) {
     say("no input source: every required channel will go stale and the guard fails safe");
   }
 
@@ -428,6 +449,7 @@ int run_daemon(const DaemonOptions& o) {
   say("stopping (%s)", why);
   stop_io.store(true, std::memory_order_release);
   if (in_thread.joinable()) in_thread.join();
+  if (can) can->stop();
   stop_rt.store(true, std::memory_order_release);
   rt_thread.join();
   out_thread.join();
@@ -455,7 +477,7 @@ int run_daemon(const DaemonOptions& o) {
   const rt::GuardLevel final_level = loop.guard().level();
   if (rec) {
     rec->flush_outputs();
-    char b[1024];
+    char b[1600];
     std::snprintf(
         b, sizeof b,
         "{\n  \"configuration\": \"%s\",\n  \"config_hash\": \"%s\",\n  \"artefact\": \"%s\",\n"
@@ -463,6 +485,8 @@ int run_daemon(const DaemonOptions& o) {
         "  \"overruns\": %llu,\n  \"skipped_periods\": %llu,\n  \"samples_played\": %llu,\n"
         "  \"telemetry_records\": %llu,\n  \"status_records\": %llu,\n  \"events\": %llu,\n"
         "  \"final_guard_level\": \"%s\",\n  \"running_hours\": %.9g,\n  \"state_saves\": %llu,\n"
+        "  \"can_frames_accepted\": %llu,\n  \"can_frames_rejected\": %llu,\n"
+        "  \"can_guard_frames_sent\": %llu,\n  \"can_telemetry_dropped\": %llu,\n"
         "  \"stop_seconds\": %.6f\n}\n",
         cfg_name.c_str(), hash.c_str(), o.artefact_path.c_str(), o.input_log.c_str(), why,
         static_cast<unsigned long long>(lc.steps), static_cast<unsigned long long>(lc.overruns),
@@ -471,7 +495,12 @@ int run_daemon(const DaemonOptions& o) {
         static_cast<unsigned long long>(shared.telemetry),
         static_cast<unsigned long long>(shared.statuses),
         static_cast<unsigned long long>(shared.events), rt::guard_level_name(final_level),
-        loop.running_s() / 3600.0, static_cast<unsigned long long>(shared.state_saves), stop_s);
+        loop.running_s() / 3600.0, static_cast<unsigned long long>(shared.state_saves),
+        static_cast<unsigned long long>(can ? can->counters().accepted : 0),
+        static_cast<unsigned long long>(can ? can->counters().rejected : 0),
+        static_cast<unsigned long long>(can ? can->outbox_counters().guard_sent : 0),
+        static_cast<unsigned long long>(can ? can->outbox_counters().telemetry_dropped : 0),
+        stop_s);
     if (!rec->write_summary(b)) complain("cannot write session.json in %s", rec->folder().c_str());
   }
   loop.deactivate();

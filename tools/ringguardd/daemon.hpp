@@ -8,8 +8,10 @@
 //   output   drains the loop's queues every 10 ms into the session record, saves the wear
 //            state every state_interval_s from the loop's wear snapshots, flushes the record
 //            every second
-//   input    the input source: a session log played at its own pace on the wall clock
-//            (--input); the bus adapters of issue 8 join here
+//   input    the input sources: a session log played at its own pace on the wall clock
+//            (--input), the CAN receiver (--can, can_adapter.hpp); with neither, every
+//            required channel goes stale and the guard fails safe
+//   (CAN)    the output thread also posts the guard's CAN frames and flushes the outbox
 //
 // Stop (SIGTERM, SIGINT or the end of --duration): the input thread ends, the loop ends
 // within one step, the output thread drains what is left; then the final wear state is
@@ -36,9 +38,10 @@ struct DaemonOptions {
   std::string artefact_path;
   std::string state_path;  ///< empty: no persistent state
   double state_interval_s{60.0};
-  std::string record_root;  ///< empty: no session record; else a folder per run in it
-  std::string input_log;    ///< empty: no input source (the channels go stale → fail-safe)
-  double duration_s{0.0};   ///< > 0: stop after this long
+  std::string record_root;    ///< empty: no session record; else a folder per run in it
+  std::string input_log;      ///< empty: no input source (the channels go stale → fail-safe)
+  std::string can_interface;  ///< empty: no CAN; else inputs from and outputs to it (SocketCAN)
+  double duration_s{0.0};     ///< > 0: stop after this long
   bool quiet{false};
 };
 

@@ -74,6 +74,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-record", no_record, "write no session record");
   app.add_option("-i,--input", o.input_log,
                  "input source: a session log (rt/session_log.hpp) played on the wall clock");
+  app.add_option("--can", o.can_interface,
+                 "SocketCAN interface (e.g. can0, vcan0): test-cell inputs from it, the guard's "
+                 "frames (bus/dbc/ringguard.dbc) to it");
   app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until a signal)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_flag("-q,--quiet", o.quiet, "print only warnings and errors");

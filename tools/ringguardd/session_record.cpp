@@ -52,7 +52,15 @@ bool SessionRecord::write(std::FILE* f, std::string& buf, const char* name) {
   return ok;
 }
 
-bool SessionRecord::flush_inputs() { return write(in_, in_buf_, "inputs.log"); }
+void SessionRecord::append_inputs(const std::string& lines) {
+  std::lock_guard<std::mutex> g(in_mutex_);
+  in_buf_ += lines;
+}
+
+bool SessionRecord::flush_inputs() {
+  std::lock_guard<std::mutex> g(in_mutex_);
+  return write(in_, in_buf_, "inputs.log");
+}
 
 void SessionRecord::add(const rt::Telemetry& r) {
   rt::Telemetry t = r;

@@ -9,13 +9,14 @@
 //   health.csv
 //   session.json    written at a clean stop: what ran and how it ended
 //
-// Each file has one writer thread (inputs: the input thread; the others: the output
-// thread). Text is buffered and written out by flush() (the daemon calls it every second
-// and at stop), so a crash loses at most the last second of the record.
+// inputs.log is written by the input threads under a lock; the others by the output thread. Text is
+// buffered and written out by flush() (the daemon calls it every second and at stop), so a crash
+// loses at most the last second of the record.
 #pragma once
 
 #include <cstdint>
 #include <cstdio>
+#include <mutex>
 #include <string>
 
 #include "ringguard/rt/loop.hpp"
@@ -35,8 +36,9 @@ class SessionRecord {
   [[nodiscard]] const std::string& folder() const noexcept { return folder_; }
   [[nodiscard]] std::int64_t origin_ns() const noexcept { return origin_ns_; }
 
-  // Input thread.
-  std::string& inputs() noexcept { return in_buf_; }  ///< append session-log lines here
+  // Input threads (the session-log player, the CAN receiver): session-log lines, appended
+  // under a lock (non-RT threads only).
+  void append_inputs(const std::string& lines);
   bool flush_inputs();
   // Output thread (records with times relative to origin_ns()).
   void add(const rt::Telemetry& r);
@@ -52,6 +54,7 @@ class SessionRecord {
   std::string folder_;
   std::int64_t origin_ns_;
   std::string error_;
+  std::mutex in_mutex_;
   std::FILE* in_{nullptr};
   std::FILE* tel_{nullptr};
   std::FILE* status_{nullptr};
