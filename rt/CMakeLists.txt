@@ -16,10 +16,12 @@ add_library(ringguard_rt STATIC
   src/wear_state.cpp
   src/record_csv.cpp
   src/can_map.cpp
+  src/dds_map.cpp
 )
 add_library(ringguard::rt ALIAS ringguard_rt)
 target_include_directories(ringguard_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ringguard_rt PUBLIC ringguard::models ringguard::bus Threads::Threads)
+target_link_libraries(ringguard_rt PUBLIC ringguard::models ringguard::bus ringguard::bus_dds_core
+                                          Threads::Threads)
 target_include_directories(ringguard_rt PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(ringguard_rt PRIVATE ${HDF5_C_DEFINITIONS} ${HDF5_DEFINITIONS})
 target_link_libraries(ringguard_rt PRIVATE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})

@@ -48,11 +48,12 @@ add_executable(ringguardd
   ringguardd/sd_notify.cpp
   ringguardd/session_record.cpp
   ringguardd/can_adapter.cpp
+  ringguardd/dds_adapter.cpp
 )
 target_include_directories(ringguardd PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                               ${CMAKE_CURRENT_SOURCE_DIR}/ringguardd)
-target_link_libraries(ringguardd PRIVATE ringguard::rt ringguard::bus ringguard::models
-                                         ringguard::config CLI11::CLI11)
+target_link_libraries(ringguardd PRIVATE ringguard::rt ringguard::bus ringguard::bus_dds
+                                         ringguard::models ringguard::config CLI11::CLI11)
 ringguard_warnings(ringguardd)
 
 # The daemon must never link the offline solvers (ARCHITECTURE.md): fail the configure if a

@@ -42,3 +42,9 @@ add_test(NAME cli.daemon
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py $<TARGET_FILE:ringguardd>
           $<TARGET_FILE:ringguard> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.daemon PROPERTIES LABELS integration TIMEOUT 300)
+# The daemon over DDS on loopback (issues 8/9): a test-cell participant in the test process.
+ringguard_test(NAME test_daemon_dds LABELS integration ONE_PROCESS
+  SOURCES test_daemon_dds.cpp
+  LIBS ringguard_dds_test_support ringguard::bus_dds)
+add_dependencies(test_daemon_dds ringguardd ringguard)
+set_tests_properties(test_daemon_dds PROPERTIES TIMEOUT 120)

@@ -92,6 +92,10 @@ ringguard_test(NAME test_wear_state LABELS unit
 ringguard_test(NAME test_can_map LABELS unit
   SOURCES test_can_map.cpp
   LIBS ringguard::rt)
+# rt's records onto the DDS topics and the DDS inputs into the mailbox (issue 8).
+ringguard_test(NAME test_dds_map LABELS unit
+  SOURCES test_dds_map.cpp
+  LIBS ringguard::rt)
 ringguard_test(NAME test_artefact_shards LABELS unit ONE_PROCESS
   SOURCES test_artefact_shards.cpp
   LIBS ringguard::rt ringguard::offline)

@@ -17,6 +17,7 @@
 
 #include "can_adapter.hpp"
 #include "config/engine_config_toml.hpp"
+#include "dds_adapter.hpp"
 #include "embedded_config.hpp"
 #include "ringguard/rt/clock.hpp"
 #include "ringguard/rt/loop.hpp"
@@ -274,6 +275,21 @@ int run_daemon(const DaemonOptions& o) {
     say("session record in %s", rec->folder().c_str());
   }
 
+  const bool inputs_from_can = o.input_log.empty() && !o.can_interface.empty();
+  const bool inputs_from_dds = o.input_log.empty() && o.can_interface.empty() && o.dds_domain >= 0;
+  std::unique_ptr<DdsAdapter> dds;
+  if (o.dds_domain >= 0) {
+    dds = std::make_unique<DdsAdapter>(loop, rec.get(), inputs_from_dds);
+    std::string err;
+    if (!dds->open(static_cast<std::uint32_t>(o.dds_domain), o.engine_id, o.dds_config,
+                   o.dds_partition, err)) {
+      complain("%s", err.c_str());
+      return 1;
+    }
+    say("DDS domain %d, engine %u (%s)%s", o.dds_domain, o.engine_id,
+        o.dds_config.empty() ? "loopback configuration" : o.dds_config.c_str(),
+        inputs_from_dds ? ", inputs from engine state and commands" : ", outputs only");
+  }
   std::unique_ptr<CanAdapter> can;
   if (!o.can_interface.empty()) {
     can = std::make_unique<CanAdapter>(o.can_interface, loop, rec.get());
@@ -282,8 +298,8 @@ int run_daemon(const DaemonOptions& o) {
       complain("%s", err.c_str());
       return 1;
     }
-    say("CAN on %s: inputs 0x100/0x101/0x110/0x0A8, outputs 0x0A0/0x0A1/0x180-0x183",
-        o.can_interface.c_str());
+    say("CAN on %s: outputs 0x0A0/0x0A1/0x180-0x183%s", o.can_interface.c_str(),
+        inputs_from_can ? ", inputs 0x100/0x101/0x110/0x0A8" : " (inputs from --input)");
   }
 
   SdNotifier sd;
@@ -314,6 +330,7 @@ int run_daemon(const DaemonOptions& o) {
       while (loop.event_queue().try_pop(e)) {  // first: the reasons of the states below
         if (rec) rec->add(e);
         if (can) can->on_event(e);
+        if (dds) dds->on_event(e);
         say("guard: %s %s → %s (%s, value %.6g)", rt::quantity_name(e.quantity),
             rt::guard_level_name(e.from), rt::guard_level_name(e.to),
             rt::guard_reason_name(e.reason), e.value);
@@ -322,11 +339,13 @@ int run_daemon(const DaemonOptions& o) {
       while (loop.telemetry_queue().try_pop(t)) {
         if (rec) rec->add(t);
         if (can) can->on_telemetry(t);
+        if (dds) dds->on_telemetry(t);
         ++nt;
       }
       while (loop.status_queue().try_pop(s)) {
         if (rec) rec->add(s);
         if (can) can->on_status(s);
+        if (dds) dds->on_status(s);
         level = s.overall;
         have_level = true;
         ++ns;
@@ -334,11 +353,13 @@ int run_daemon(const DaemonOptions& o) {
       while (loop.health_queue().try_pop(h)) {
         if (rec) rec->add(h);
         if (can) can->on_health(h);
+        if (dds) dds->on_health(h);
         overruns = h.loop.overruns;
         ++nh;
       }
       const std::int64_t now = monotonic_ns();
       if (can) can->tick(now);
+      if (dds) dds->tick(now);
       if (rec && (now - last_flush >= 1'000'000'000 || stopping)) {
         rec->flush_outputs();
         last_flush = now;
@@ -375,7 +396,7 @@ int run_daemon(const DaemonOptions& o) {
     }
   });
 
-  if (can) can->start();
+  if (can && inputs_from_can) can->start();
   std::atomic<std::uint64_t> played{0};
   std::thread in_thread;
   if (!log.entries.empty()) {
@@ -383,7 +404,7 @@ int run_daemon(const DaemonOptions& o) {
         std::thread([&] { play(log, origin_ns, loop.mailbox(), rec.get(), stop_io, played); });
     say("playing %zu input samples from %s (%.3f s)", log.entries.size(), o.input_log.c_str(),
         static_cast<double>(log.end_ns()) * 1e-9);
-  } else if (!can) {
+  } else if (!inputs_from_can && !inputs_from_dds) {
     say("no input source: every required channel will go stale and the guard fails safe");
   }
 
@@ -453,6 +474,7 @@ int run_daemon(const DaemonOptions& o) {
   stop_rt.store(true, std::memory_order_release);
   rt_thread.join();
   out_thread.join();
+  if (dds) dds->close();
   // The final state from the stopped estimator itself.
   if (!o.state_path.empty()) {
     rt::WearSnapshot fin;

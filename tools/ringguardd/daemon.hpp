@@ -8,10 +8,12 @@
 //   output   drains the loop's queues every 10 ms into the session record, saves the wear
 //            state every state_interval_s from the loop's wear snapshots, flushes the record
 //            every second
-//   input    the input sources: a session log played at its own pace on the wall clock
-//            (--input), the CAN receiver (--can, can_adapter.hpp); with neither, every
+//   input    ONE input source (one writer per mailbox channel): a session log played at its
+//            own pace on the wall clock (--input), else the CAN receiver (--can,
+//            can_adapter.hpp), else DDS (--dds-domain, dds_adapter.hpp); with none, every
 //            required channel goes stale and the guard fails safe
-//   (CAN)    the output thread also posts the guard's CAN frames and flushes the outbox
+//   (buses)  the output thread also sends the guard's CAN frames and DDS samples, to every
+//            bus configured
 //
 // Stop (SIGTERM, SIGINT or the end of --duration): the input thread ends, the loop ends
 // within one step, the output thread drains what is left; then the final wear state is
@@ -29,6 +31,7 @@
 // permission problem never silently discards the wear history.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace ringguard::daemon {
@@ -38,10 +41,14 @@ struct DaemonOptions {
   std::string artefact_path;
   std::string state_path;  ///< empty: no persistent state
   double state_interval_s{60.0};
-  std::string record_root;    ///< empty: no session record; else a folder per run in it
-  std::string input_log;      ///< empty: no input source (the channels go stale → fail-safe)
-  std::string can_interface;  ///< empty: no CAN; else inputs from and outputs to it (SocketCAN)
-  double duration_s{0.0};     ///< > 0: stop after this long
+  std::string record_root;     ///< empty: no session record; else a folder per run in it
+  std::string input_log;       ///< empty: no input source (the channels go stale → fail-safe)
+  std::string can_interface;   ///< empty: no CAN; else inputs from and outputs to it (SocketCAN)
+  int dds_domain{-1};          ///< < 0: no DDS; else the domain id (0 … 230)
+  std::uint32_t engine_id{1};  ///< the DDS engine key (≥ 1)
+  std::string dds_config;      ///< Cyclone XML or file:// URI; empty: the loopback default
+  std::string dds_partition{"ringguard"};  ///< DDS partition (tests: one of their own)
+  double duration_s{0.0};                  ///< > 0: stop after this long
   bool quiet{false};
 };
 

@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
       "Runs the fixed-step loop on the artefact until SIGTERM/SIGINT (or --duration), "
       "saves the wear state and writes a session record. SIGHUP re-checks the configuration "
       "file and reports; nothing is applied while running.\n"
+      "Inputs come from one source: --input, else --can, else --dds-domain; outputs go to "
+      "every bus given.\n"
       "Exit codes: 0 clean stop; 1 refused or failed at run time (artefact, state, record); "
       "2 bad options, configuration or input log."};
   app.set_version_flag("--version", std::string("ringguardd ") + ringguard::kVersion);
@@ -77,6 +79,18 @@ int main(int argc, char** argv) {
   app.add_option("--can", o.can_interface,
                  "SocketCAN interface (e.g. can0, vcan0): test-cell inputs from it, the guard's "
                  "frames (bus/dbc/ringguard.dbc) to it");
+  app.add_option("--dds-domain", o.dds_domain,
+                 "DDS domain id (0 … 230): the guard's topics (bus/README-dds.md) published, "
+                 "engine state and commands read; default: no DDS")
+      ->check(CLI::Range(0, 230));
+  app.add_option("--engine-id", o.engine_id, "the engine's DDS key (≥ 1)")
+      ->check(CLI::Range(1U, 0xFFFFFFFFU))
+      ->capture_default_str();
+  app.add_option("--dds-config", o.dds_config,
+                 "Cyclone DDS configuration (XML text or file://path); default: the shipped "
+                 "loopback-only configuration (bus/config/cyclonedds-loopback.xml)");
+  app.add_option("--dds-partition", o.dds_partition, "DDS partition of every entity")
+      ->capture_default_str();
   app.add_option("--duration", o.duration_s, "stop after this many seconds (0: run until a signal)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_flag("-q,--quiet", o.quiet, "print only warnings and errors");
