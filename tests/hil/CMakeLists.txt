@@ -12,3 +12,11 @@ add_test(NAME hil.vm_exit_codes
 # TIMEOUT well above the runs' own --timeout, so the harness reports a hang, not ctest.
 set_tests_properties(hil.vm_vcan PROPERTIES LABELS hil TIMEOUT 300)
 set_tests_properties(hil.vm_exit_codes PROPERTIES LABELS hil TIMEOUT 600)
+# The daemon on real SocketCAN (issues 8/9): ringguardd --can vcan0 inside the VM, fed by
+# canplayer, captured by candump, checked with canmatrix on the host (~40 s).
+add_test(NAME hil.daemon_can
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon_can.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm $<TARGET_FILE:ringguardd> $<TARGET_FILE:ringguard>
+          $<TARGET_FILE:ringguard_can_tool> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/daemon_can)
+set_tests_properties(hil.daemon_can PROPERTIES LABELS hil TIMEOUT 600)

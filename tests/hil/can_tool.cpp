@@ -18,6 +18,8 @@
 //       FD frame when the interface allows; writes OUTDIR/sent.json and OUTDIR/ours.log.
 //   ringguard_can_tool inputs OUT.log SECONDS
 //       the test cell's input frames for the daemon HIL test (tests/hil/test_daemon_can.py).
+//   ringguard_can_tool play IN.log IFACE
+//       plays a candump -L log onto IFACE with bus/can_replay's absolute-time pacing.
 // Exit status 0 when everything it checks itself passed, 1 otherwise, 2 on usage errors.
 #include <time.h>
 
@@ -32,6 +34,7 @@
 
 #include "ringguard/bus/can_codec.hpp"
 #include "ringguard/bus/can_outbox.hpp"
+#include "ringguard/bus/can_replay.hpp"
 #include "ringguard/bus/candump_log.hpp"
 #include "ringguard/bus/socketcan.hpp"
 
@@ -809,16 +812,43 @@ int cmd_inputs(const std::string& out, double seconds) {
   return 0;
 }
 
+// Plays a candump -L log onto IFACE with bus/can_replay (absolute CLOCK_MONOTONIC deadlines;
+// can-utils' canplayer paces coarsely); prints the frames sent and the worst lateness.
+int cmd_play(const std::string& log, const std::string& iface) {
+  std::vector<LogRecord> recs;
+  LogFileError err;
+  if (!read_candump_file(log, recs, err)) {
+    std::fprintf(stderr, "%s\n", err.message.c_str());
+    return 1;
+  }
+  SocketCan tx;
+  SocketCanOptions o;
+  o.interface = iface;
+  o.error_mask = 0;
+  if (tx.open(o) != SocketCanError::kOk) {
+    std::fprintf(stderr, "cannot open %s (errno %d)\n", iface.c_str(), tx.last_errno());
+    return 1;
+  }
+  MonotonicClock clock;
+  CanReplayer player(tx, clock);
+  const ReplayResult r = player.replay(recs);
+  std::printf("played %zu frames, %zu failed, max lateness %.3f ms\n", r.sent, r.failed,
+              static_cast<double>(r.max_lateness_ns) * 1e-6);
+  return r.failed == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   const std::string cmd = argc > 1 ? argv[1] : "";
+  if (cmd == "play" && argc == 4) return cmd_play(argv[2], argv[3]);
   if (cmd == "inputs" && argc == 4) return cmd_inputs(argv[2], std::atof(argv[3]));
   if (cmd == "encode-vectors" && argc == 4) return cmd_encode_vectors(argv[2], argv[3]);
   if (cmd == "decode-log" && argc == 4) return cmd_decode_log(argv[2], argv[3]);
   if (cmd == "copy-log" && argc == 4) return cmd_copy_log(argv[2], argv[3]);
   if (cmd == "hil" && argc == 4) return cmd_hil(argv[2], argv[3]);
-  std::fprintf(stderr,
-               "usage: %s encode-vectors OUT.log OUT.json | decode-log IN.log OUT.json | "
-               "copy-log IN.log OUT.log | hil IFACE OUTDIR | inputs OUT.log SECONDS\n",
-               argc > 0 ? argv[0] : "ringguard_can_tool");
+  std::fprintf(
+      stderr,
+      "usage: %s encode-vectors OUT.log OUT.json | decode-log IN.log OUT.json | "
+      "copy-log IN.log OUT.log | hil IFACE OUTDIR | inputs OUT.log SECONDS | play IN.log IFACE\n",
+      argc > 0 ? argv[0] : "ringguard_can_tool");
   return 2;
 }

@@ -69,6 +69,11 @@ bool CanAdapter::open(std::string& error) {
 }
 
 void CanAdapter::start() {
+  timespec rt{}, mono{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  realtime_offset_ns_ = (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000 +
+                        (rt.tv_nsec - mono.tv_nsec);
   stop_.store(false);
   thread_ = std::thread([this] { receive_loop(); });
 }
@@ -87,7 +92,11 @@ void CanAdapter::receive_loop() {
       state_.store(static_cast<std::uint8_t>(rx_.controller_state()), std::memory_order_relaxed);
       if (tf.frame.error()) continue;  // error frames: the controller state only
       received_.fetch_add(1, std::memory_order_relaxed);
-      const std::int64_t t = monotonic_ns();  // the loop's WallClock: CLOCK_MONOTONIC
+      // The kernel's receive time (SO_TIMESTAMP: CLOCK_REALTIME) on the loop's clock
+      // (CLOCK_MONOTONIC): taken when the frame arrived, not when this thread got to it.
+      std::int64_t t = tf.time_ns - realtime_offset_ns_;
+      const std::int64_t now = monotonic_ns();
+      if (tf.time_ns <= 0 || t > now || t < now - 1'000'000'000) t = now;  // no usable stamp
       const std::int64_t origin = record_ != nullptr ? record_->origin_ns() : 0;
       line.clear();
       bus::CanStatus st = bus::CanStatus::kWrongId;

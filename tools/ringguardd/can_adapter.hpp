@@ -5,7 +5,8 @@
 //   receive thread  its own socket, filtered to the four input messages, error frames on:
 //                   each frame decoded and checked (CRC, alive counter: steps of 1–2 accepted,
 //                   so a sender deferring one frame is not rejected), mapped, published with
-//                   the loop clock's time of reception, and recorded (inputs.log); a rejected
+//                   the kernel's receive timestamp moved onto the loop's clock, and recorded
+//                   (inputs.log); a rejected
 //                   frame is counted and dropped — its channel goes stale in the loop and the
 //                   guard fails safe; the controller state from error frames is kept
 //   output thread   (the daemon's) posts RG_GuardState on every status record, the telemetry
@@ -79,6 +80,7 @@ class CanAdapter {
   rt::Telemetry last_telemetry_{};
   bool have_telemetry_{false};
   std::int64_t last_slow_ns_{0};
+  std::int64_t realtime_offset_ns_{0};  // CLOCK_REALTIME − CLOCK_MONOTONIC at start()
   std::atomic<std::uint8_t> state_{0};
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> received_{0}, accepted_{0}, rejected_{0}, samples_{0};

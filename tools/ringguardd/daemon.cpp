@@ -362,6 +362,7 @@ int run_daemon(const DaemonOptions& o) {
       if (dds) dds->tick(now);
       if (rec && (now - last_flush >= 1'000'000'000 || stopping)) {
         rec->flush_outputs();
+        rec->flush_inputs();  // the bus receivers append, the player flushes its own too
         last_flush = now;
       }
       // Interval saves from the loop's snapshots (the final save is main's, after the stop).
