@@ -157,7 +157,7 @@ CanStatus check_frame(const CanFrame& f, std::uint32_t id) noexcept {
 constexpr Code kGsLevel{4, 2, 3, 3};
 constexpr unsigned kGsLatched = 6, kGsChanged = 7, kGsLevelsStart = 8;
 constexpr Code kGsWorstQuantity{38, 4, 14, kNoQuantity};
-constexpr Code kGsWorstReason{42, 4, 8, kNoReason};
+constexpr Code kGsWorstReason{42, 4, 9, kNoReason};
 constexpr Code kGsResetStatus{46, 2, 3, 3};
 constexpr unsigned kGsCommandSeqStart = 48, kGsCommandSeqLen = 8;
 // RG_Heartbeat

@@ -67,6 +67,8 @@ const char* guard_reason_name(GuardReason r) noexcept {
       return "input_restored";
     case GuardReason::kLoopOverruns:
       return "loop_overruns";
+    case GuardReason::kBusFault:
+      return "bus_fault";
     case GuardReason::kLoopRecovered:
       return "loop_recovered";
     case GuardReason::kReset:
@@ -142,7 +144,9 @@ Guard::Guard(const models::EngineConfig& cfg, SpscQueue<GuardEvent>& events) noe
   }
   Quantity& loop = q_[kLoopHealthIndex];
   loop.discrete = true;
-  loop.monitored = cfg.loop.overrun_policy == models::OverrunPolicy::kEscalate;
+  // Always watched: escalated statistics (only with overrun_policy "escalate") and the CAN
+  // controller's error-passive / bus-off both raise it.
+  loop.monitored = true;
   loop.fail_level = cfg.loop.overrun_level;
 }
 
@@ -240,7 +244,8 @@ void Guard::step_discrete(std::size_t i, bool bad, std::uint8_t detail, std::int
   if (now != before) {
     const bool loop = i == kLoopHealthIndex;
     const GuardReason why =
-        bad ? (loop ? GuardReason::kLoopOverruns : GuardReason::kInputInvalid)
+        bad ? (loop ? (detail != 0 ? GuardReason::kBusFault : GuardReason::kLoopOverruns)
+                    : GuardReason::kInputInvalid)
             : (loop ? GuardReason::kLoopRecovered : GuardReason::kInputRestored);
     emit(t, crank, i, before, now, why, bad ? detail : 0, bad ? 1.0 : 0.0, kNaN);
   }
@@ -258,7 +263,11 @@ GuardLevel Guard::step(const GuardInputs& in, std::int64_t time_ns, double crank
     step_discrete(i, is_invalid(s), static_cast<std::uint8_t>(s), time_ns, crank_deg);
   }
   if (q_[kLoopHealthIndex].monitored) {
-    step_discrete(kLoopHealthIndex, in.loop_escalated, 0, time_ns, crank_deg);
+    // Escalated statistics, or the CAN controller error-passive / bus-off (the detail says
+    // which: 0 statistics, else the controller state).
+    const bool bus_fault = in.bus_state >= kBusFaultState;
+    step_discrete(kLoopHealthIndex, in.loop_escalated || bus_fault,
+                  in.loop_escalated ? std::uint8_t{0} : in.bus_state, time_ns, crank_deg);
   }
   GuardLevel overall = GuardLevel::kOk;
   for (const Quantity& q : q_) overall = q.level > overall ? q.level : overall;

@@ -431,6 +431,7 @@ void Loop::step_at(std::int64_t now_ns) noexcept {
   gin_.at(AnalogQuantity::kHeatingRate) =
       th_ok ? std::abs(term(models::RiskCriterion::kHeatingRate).value) : kNaN;
   gin_.loop_escalated = stats_->escalated();
+  gin_.bus_state = mailbox_.bus_state();
   const GuardLevel level = guard_->step(gin_, now_ns, ce.angle_deg);
 
   // 6. Outputs.

@@ -19,4 +19,7 @@ add_test(NAME hil.daemon_can
           ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm $<TARGET_FILE:ringguardd> $<TARGET_FILE:ringguard>
           $<TARGET_FILE:ringguard_can_tool> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/daemon_can)
-set_tests_properties(hil.daemon_can PROPERTIES LABELS hil TIMEOUT 600)
+# RUN_SERIAL: the emulated CPU shares the host; beside other VMs or builds its frame timing
+# degrades past what a test cell would ever do (measured: heartbeat 0.34 s, 45 % of the
+# capture lost with three VMs on two cores).
+set_tests_properties(hil.daemon_can PROPERTIES LABELS hil TIMEOUT 600 RUN_SERIAL TRUE)

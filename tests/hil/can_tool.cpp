@@ -774,7 +774,7 @@ int cmd_hil(const std::string& iface, const std::string& outdir) {
 // The test cell's input stream for the daemon HIL test: TC_EngineState every 1 ms at a
 // steady 1500 rpm (crank angle starting at 30°), TC_Temperatures (fluids: oil 353.15 K,
 // coolant 343.15 K) every 10 ms, for `seconds`, times from 1700000000 s, alive counters and
-// CRCs by bus/can_codec.
+// CRCs by bus/can_codec; then a bus-off error frame and, 0.5 s later, a restarted one.
 int cmd_inputs(const std::string& out, double seconds) {
   std::vector<LogRecord> recs;
   const std::int64_t t0 = 1'700'000'000'000'000'000;
@@ -804,6 +804,19 @@ int cmd_inputs(const std::string& out, double seconds) {
       recs.push_back(r);
     }
   }
+  // Then the guard's controller is driven bus-off by an error frame 0.3 s after the stream
+  // and restarted 0.5 s later (what a real controller reports through CAN_ERR_FLAG frames).
+  for (const auto& [dt_ns, cls] :
+       {std::pair<std::int64_t, std::uint32_t>{300'000'000, kCanErrBusOff},
+        {800'000'000, kCanErrRestarted}}) {
+    LogRecord r;
+    r.time_ns = t0 + n * 1'000'000 + dt_ns;
+    r.set_interface("vcan0");
+    r.frame = CanFrame{};
+    r.frame.can_id = kCanErrFlag | cls;
+    r.frame.len = 8;
+    recs.push_back(r);
+  }
   std::string err;
   if (!write_candump_file(out, recs, err)) {
     std::fprintf(stderr, "%s\n", err.c_str());
@@ -831,7 +844,9 @@ int cmd_play(const std::string& log, const std::string& iface) {
   }
   MonotonicClock clock;
   CanReplayer player(tx, clock);
-  const ReplayResult r = player.replay(recs);
+  ReplayOptions opt;
+  opt.send_error_frames = true;  // the log's error frames too (vcan passes them on)
+  const ReplayResult r = player.replay(recs, opt);
   std::printf("played %zu frames, %zu failed, max lateness %.3f ms\n", r.sent, r.failed,
               static_cast<double>(r.max_lateness_ns) * 1e-6);
   return r.failed == 0 ? 0 : 1;

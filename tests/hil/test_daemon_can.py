@@ -13,8 +13,9 @@ Checked on the host, from the capture, independently of the C++ codec: every rin
 decodes with canmatrix from bus/dbc/ringguard.dbc; its CRC-8 SAE J1850 (computed here) is
 right; the alive counters of RG_GuardState and RG_Heartbeat advance by 1 (2 allowed: the
 outbox's deferral); heartbeats every ~100 ms with the loop active; the crank-angle input OK
-while the stream flows and ALARM (stale, fail-safe) after it ends; film summaries with a
-node of the engine's 31; the daemon exits 0; its session record holds the CAN inputs and
+while the stream flows and ALARM (stale, fail-safe) after it ends; the daemon stops cleanly on
+SIGTERM; film summaries with a
+node of the engine's 31; the daemon exits 0 on SIGTERM; its session record holds the CAN inputs and
 `ringguard replay` accepts it.
 Usage: test_daemon_can.py <run-in-vm> <ringguardd> <ringguard> <can_tool> <source dir> <work dir>
 """
@@ -61,7 +62,10 @@ def vm_config(src, dst):
     text, n4 = re.subn(r"(?m)^stale_after_s = 0.002 .*$", "stale_after_s = 0.02", text)
     text, n5 = re.subn(r"(?m)^jump_tolerance_deg = .*$", "jump_tolerance_deg = 90.0", text)
     text, n6 = re.subn(r"(?m)^slip_tolerance = .*$", "slip_tolerance = 0.5", text)
-    assert (n1, n2, n3, n4, n5, n6) == (1, 1, 1, 1, 1, 1), (n1, n2, n3, n4, n5, n6)
+    # Overruns under emulation must not hold loop health at ALARM: the bus-off check needs it.
+    text, n7 = re.subn(r"(?m)^overrun_escalate_count = .*$", "overrun_escalate_count = 10000",
+                       text)
+    assert (n1, n2, n3, n4, n5, n6, n7) == (1,) * 7, (n1, n2, n3, n4, n5, n6, n7)
     open(dst, "w").write(text)
 
 
@@ -80,18 +84,20 @@ def main():
     rec = os.path.join(work, "rec")
     script = (
         "candump -L vcan0 > {cap} & CD=$!\n"
-        "{d} -c {cfg} -a {art} --can vcan0 --no-state --record {rec} --duration 8 "
+        "{d} -c {cfg} -a {art} --can vcan0 --no-state --record {rec} --duration 120 "
         "2> {w}/daemon.err & D=$!\n"
         "sleep 1.5\n"
         "{tool} play {inp} vcan0\n"
-        "wait $D; echo daemon_exit=$?\n"
+        "sleep 1.0\n"
+        "kill -TERM $D; wait $D; echo daemon_exit=$?\n"
         "sleep 0.3; kill $CD\n").format(cap=capture, d=daemon, cfg=cfg, art=art, rec=rec,
                                          w=work, inp=inputs, tool=tool)
     # Two vCPUs: the loop's SCHED_FIFO thread has one, the bus and output threads the other
     # (with one, an overrunning RT thread under emulation starves them).
     run = hil_common.run_vm(harness, ["--timeout", "240", "--smp", "2", "--share", work, "--",
                                       "sh", "-c", script])
-    C.check(run.rc == 0 and "daemon_exit=0" in run.out, "the daemon ran and exited 0 in the VM",
+    C.check(run.rc == 0 and "daemon_exit=0" in run.out,
+            "the daemon ran and exited 0 on SIGTERM in the VM",
             run.describe() + "\n--- daemon.err ---\n" +
             (open(os.path.join(work, "daemon.err")).read()
              if os.path.exists(os.path.join(work, "daemon.err")) else ""))
@@ -138,7 +144,9 @@ def main():
     C.check(any(int(s["HB_LoopState"]) == 2 for _, s in hb), "heartbeat: loop active")
     # The test cell's stream: its first and last frame in the capture.
     cell = [f for f in frames if f[1] == 0x100]
-    C.check(len(cell) > 3000, "the capture holds %d TC_EngineState frames" % len(cell))
+    # candump may lose frames on a loaded host (its socket buffer): 95 % are required.
+    C.check(len(cell) >= 0.95 * 4001, "the capture holds %d of 4001 TC_EngineState frames" %
+            len(cell))
     if cell:
         start, end = cell[0][0], cell[-1][0]
         gs = decoded.get(GUARD, [])
@@ -154,11 +162,19 @@ def main():
         C.check(valid and all(n < 31 for n in valid),
                 "film summaries during the stream name one of the 31 nodes (%d of %d frames)"
                 % (len(valid), len(nodes)))
+        # The injected bus-off (0.3 s after the stream) and restart (0.8 s after).
+        off = [s for t, s in gs if end + 0.35 < t < end + 0.75]
+        back = [s for t, s in gs if t > end + 1.0]
+        C.check(off and any(int(s["GS_L_LoopHealth"]) == 2 for s in off),
+                "loop health ALARM while the controller is bus-off")
+        C.check(back and int(back[-1]["GS_L_LoopHealth"]) == 0,
+                "loop health OK again after the controller restarted")
     # The session record: the CAN inputs, replayable.
     recs = [os.path.join(rec, d) for d in os.listdir(rec)] if os.path.isdir(rec) else []
     log = os.path.join(recs[0], "inputs.log") if recs else ""
     cranks = sum(1 for line in open(log) if " crank " in line) if log else 0
-    C.check(cranks > 3000, "the session record holds %d crank samples received on CAN" % cranks)
+    C.check(cranks >= 0.95 * 4001,
+            "the session record holds %d of 4001 crank samples received on CAN" % cranks)
     if log:
         r = subprocess.run([cli, "replay", "-i", log, "-a", art, "-c", cfg, "-o",
                             os.path.join(work, "replay.h5"), "-q"], capture_output=True,

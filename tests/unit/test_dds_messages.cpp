@@ -48,6 +48,8 @@ static_assert(static_cast<int>(bd::GuardReason::kInputRestored) ==
               static_cast<int>(rt::GuardReason::kInputRestored));
 static_assert(static_cast<int>(bd::GuardReason::kResetRefused) ==
               static_cast<int>(rt::GuardReason::kResetRefused));
+static_assert(static_cast<int>(bd::GuardReason::kBusFault) ==
+              static_cast<int>(rt::GuardReason::kBusFault));
 static_assert(static_cast<int>(bd::RiskCriterion::kThermalStress) ==
               static_cast<int>(models::RiskCriterion::kThermalStress));
 static_assert(static_cast<int>(bd::RiskCriterion::kNone) ==
@@ -148,7 +150,7 @@ TEST(DdsMessages, GuardStatusRanges) {
   s.overall_level = bd::GuardLevel::kWarn;  // overall below this quantity's level
   EXPECT_FALSE(bd::validate(s));
   s.overall_level = bd::GuardLevel::kAlarm;
-  s.reason = static_cast<bd::GuardReason>(10);
+  s.reason = static_cast<bd::GuardReason>(11);
   EXPECT_FALSE(bd::validate(s));
 }
 

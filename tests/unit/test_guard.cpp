@@ -427,6 +427,28 @@ TEST(Guard, LoopHealthEscalationRaisesTheConfiguredLevel) {
   EXPECT_EQ(ev[1].reason, GuardReason::kLoopRecovered);
 }
 
+TEST(Guard, CanControllerErrorPassiveOrBusOffRaisesLoopHealth) {
+  EngineConfig c = sapphire_engine();
+  c.loop.overrun_level = GuardLevel::kAlarm;
+  Harness h(c);
+  GuardInputs in = nominal();
+  in.bus_state = 1;  // error warning: the bus is troubled, frames still go out
+  EXPECT_EQ(h.step(0, in), GuardLevel::kOk);
+  in.bus_state = 3;  // bus-off
+  EXPECT_EQ(h.step(1, in), GuardLevel::kAlarm);
+  in.bus_state = 2;  // error-passive: still a fault
+  EXPECT_EQ(h.step(2, in), GuardLevel::kAlarm);
+  in.bus_state = 0;
+  EXPECT_EQ(h.step(3, in), GuardLevel::kOk);
+  const auto ev = h.drain();
+  ASSERT_EQ(ev.size(), 2U);
+  EXPECT_EQ(ev[0].reason, GuardReason::kBusFault);
+  EXPECT_EQ(ev[0].detail, 3);
+  EXPECT_EQ(ev[0].quantity, ringguard::rt::kLoopHealthIndex);
+  EXPECT_STREQ(ringguard::rt::guard_reason_name(ev[0].reason), "bus_fault");
+  EXPECT_EQ(ev[1].reason, GuardReason::kLoopRecovered);
+}
+
 TEST(Guard, SapphireQuantitiesIgnoredWithoutASapphireCylinder) {
   EngineConfig c;  // sapphire disabled
   Harness h(c);

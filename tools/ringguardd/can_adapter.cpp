@@ -89,7 +89,11 @@ void CanAdapter::receive_loop() {
   while (!stop_.load(std::memory_order_relaxed)) {
     if (!rx_.wait_readable(50)) continue;
     while (rx_.receive(tf) == bus::RxStatus::kOk) {
-      state_.store(static_cast<std::uint8_t>(rx_.controller_state()), std::memory_order_relaxed);
+      const auto cs = static_cast<std::uint8_t>(rx_.controller_state());
+      if (cs != state_.load(std::memory_order_relaxed)) {
+        state_.store(cs, std::memory_order_relaxed);
+        loop_.mailbox().publish_bus_state(cs);  // error-passive / bus-off: loop health
+      }
       if (tf.frame.error()) continue;  // error frames: the controller state only
       received_.fetch_add(1, std::memory_order_relaxed);
       // The kernel's receive time (SO_TIMESTAMP: CLOCK_REALTIME) on the loop's clock

@@ -64,7 +64,7 @@ struct GuardStateMsg {
   bool changed{false};              ///< sent because a level changed (else periodic)
   std::array<CanLevel, kCanQuantityCount> level{};  ///< per quantity
   std::uint8_t worst_quantity{kNoQuantity};  ///< index of the (first) highest quantity, 0…14
-  std::uint8_t worst_reason{kNoReason};      ///< rt::GuardReason of its last change, 0…8
+  std::uint8_t worst_reason{kNoReason};      ///< rt::GuardReason of its last change, 0…9
   CanResetStatus last_reset{CanResetStatus::kNone};  ///< of the newest reset command
   std::uint8_t command_sequence_lsb{0};  ///< low 8 bits of the newest command's sequence
 };

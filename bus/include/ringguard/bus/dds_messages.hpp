@@ -69,6 +69,7 @@ enum class GuardReason : std::uint8_t {
   kLoopRecovered,
   kReset,
   kResetRefused,
+  kBusFault,  ///< loop health: the guard's CAN controller error-passive or bus-off
   kNone,  ///< no change since the run started
 };
 

@@ -81,6 +81,8 @@ inline constexpr std::size_t kQuantityCount = kAnalogCount + kChannelCount + 1;
   return kAnalogCount + static_cast<std::size_t>(c);
 }
 inline constexpr std::size_t kLoopHealthIndex = kAnalogCount + kChannelCount;
+/// GuardInputs::bus_state from which loop health is raised (error-passive).
+inline constexpr std::uint8_t kBusFaultState = 2;
 /// "film_ratio", …, "input.crank_angle", …, "loop_health".
 [[nodiscard]] const char* quantity_name(std::size_t index) noexcept;
 
@@ -95,6 +97,8 @@ enum class GuardReason : std::uint8_t {
   kLoopRecovered,  ///< loop statistics no longer escalated
   kReset,          ///< a latched SHUTDOWN released by reset()
   kResetRefused,   ///< reset() refused: this quantity's SHUTDOWN cause persists
+  kBusFault,       ///< loop health: the guard's CAN controller error-passive or bus-off
+                   ///< (detail: bus::ControllerState, 2 passive, 3 bus-off)
 };
 [[nodiscard]] const char* guard_reason_name(GuardReason r) noexcept;
 
@@ -123,6 +127,9 @@ struct GuardInputs {
   /// when the tracker is invalid).
   std::array<ChannelStatus, kChannelCount> channel{};
   bool loop_escalated{false};  ///< LoopStats::escalated()
+  /// The guard's CAN controller (InputMailbox::bus_state(): 0 error active, 1 warning,
+  /// 2 error-passive, 3 bus-off); ≥ 2 raises loop health like escalated statistics.
+  std::uint8_t bus_state{0};
 
   [[nodiscard]] double& at(AnalogQuantity q) noexcept { return value[quantity_index(q)]; }
 };

@@ -179,6 +179,14 @@ class InputMailbox {
   void publish_ir(const IrFrame& f) noexcept { ir_.write(f); }
   void publish_supplied_film(const ScalarSample& s_m) noexcept { film_.write(s_m); }
   void publish_command(const OperatorCommand& c) noexcept { command_.write(c); }
+  /// The guard's CAN controller state (bus::ControllerState: 0 error active, 1 warning,
+  /// 2 error-passive, 3 bus-off), written by the CAN receive thread, read by the RT thread.
+  void publish_bus_state(std::uint8_t s) noexcept {
+    bus_state_.store(s, std::memory_order_relaxed);
+  }
+  [[nodiscard]] std::uint8_t bus_state() const noexcept {
+    return bus_state_.load(std::memory_order_relaxed);
+  }
 
  private:
   friend class InputReader;
@@ -190,6 +198,7 @@ class InputMailbox {
   LatestValue<IrFrame> ir_;
   LatestValue<ScalarSample> film_;
   LatestValue<OperatorCommand> command_;
+  std::atomic<std::uint8_t> bus_state_{0};
 };
 
 /// What the RT thread sees of the inputs after one read. Values are those of the last
