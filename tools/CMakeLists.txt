@@ -24,11 +24,12 @@ add_executable(ringguard
   ringguard/cmd_inspect.cpp
   ringguard/cmd_validate.cpp
   ringguard/cmd_replay.cpp
+  ringguard/cmd_monitor.cpp
   ringguard/options.cpp
 )
 target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_SOURCE_DIR}/ringguard)
-target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::rt ringguard::config ringguard::models CLI11::CLI11
+target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::rt ringguard::config ringguard::models ringguard::bus_dds CLI11::CLI11
                                         tomlplusplus::tomlplusplus)
 target_compile_definitions(ringguard PRIVATE
   RINGGUARD_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringguard_plot.py"

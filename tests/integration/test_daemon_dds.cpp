@@ -3,11 +3,12 @@
 // outputs read back through the bus's own Cyclone transport. Domain 190 (the bus tests use
 // 150–177), an engine id and partition of this process's own.
 //
-// Checks: ring film samples of the engine's 31 nodes with a stepped estimate once the engine
-// state flows; the 15 guard-status keys, the crank-angle input OK while fed; a late-joining
-// reader gets all 15 keys at once (transient local); heartbeat and loop statistics; the reset
-// command acknowledged with its sequence number; the crank-angle input ALARM once the engine
-// state stops (its channel goes stale); the daemon exits 0 at the end of --duration.
+// Checks (also `ringguard monitor --once` as a late-joining process): ring film samples of the
+// engine's 31 nodes with a stepped estimate once the engine state flows; the 15 guard-status keys,
+// the crank-angle input OK while fed; a late-joining reader gets all 15 keys at once (transient
+// local); heartbeat and loop statistics; the reset command acknowledged with its sequence number;
+// the crank-angle input ALARM once the engine state stops (its channel goes stale); the daemon
+// exits 0 at the end of --duration.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -103,6 +104,24 @@ TEST(DaemonDds, InputsInOutputsOutAcksAndFailSafeOnLoss) {
       keys.insert(static_cast<int>(g.quantity));
     return keys.size() == 15;
   }));
+
+  // `ringguard monitor --once`, a late-joining process of its own, shows the live state.
+  {
+    t::ChildProcess mon({std::string(RINGGUARD_BINARY_DIR) + "/tools/ringguard", "monitor",
+                         "--once", "--dds-domain", std::to_string(kDomain), "--engine-id",
+                         std::to_string(engine), "--dds-partition", partition, "--timeout", "15"});
+    std::string view;
+    while (const auto line = mon.read_line(std::chrono::seconds(20))) view += *line + "\n";
+    const auto st = mon.wait_exit(std::chrono::seconds(10));
+    ASSERT_TRUE(st.has_value());
+    EXPECT_TRUE(WIFEXITED(*st) && WEXITSTATUS(*st) == 0) << view;
+    EXPECT_NE(view.find("engine " + std::to_string(engine)), std::string::npos) << view;
+    EXPECT_NE(view.find("input.crank_angle"), std::string::npos) << view;
+    EXPECT_EQ(view.find("(not received)"), std::string::npos) << view;  // all 15 keys
+    EXPECT_NE(view.find("heartbeat alive"), std::string::npos) << view;
+    EXPECT_NE(view.find("min h/σ"), std::string::npos) << view;
+    EXPECT_NE(view.find("(31 nodes)"), std::string::npos) << view;
+  }
 
   // A reset command is acknowledged with its sequence number.
   dds::Command cmd;

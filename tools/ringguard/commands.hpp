@@ -17,5 +17,6 @@ void add_tables(CLI::App& app, int& exit_code);
 void add_inspect(CLI::App& app, int& exit_code);
 void add_validate(CLI::App& app, int& exit_code);
 void add_replay(CLI::App& app, int& exit_code);
+void add_monitor(CLI::App& app, int& exit_code);
 
 }  // namespace ringguard::cli

@@ -70,7 +70,7 @@ enum class GuardReason : std::uint8_t {
   kReset,
   kResetRefused,
   kBusFault,  ///< loop health: the guard's CAN controller error-passive or bus-off
-  kNone,  ///< no change since the run started
+  kNone,      ///< no change since the run started
 };
 
 /// IDL RiskCriterion (models::RiskCriterion, same values).
