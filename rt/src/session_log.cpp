@@ -250,6 +250,39 @@ void append_session_line(std::string& out, std::int64_t origin_ns, const Operato
   out += " command " + std::to_string(s.sequence) + " reset\n";
 }
 
+void append_session_line(std::string& out, std::int64_t origin_ns, const SessionLog& log,
+                         const SessionEntry& e) {
+  switch (e.channel) {
+    case SessionChannel::kCrank:
+      append_session_line(out, origin_ns, log.crank[e.index]);
+      break;
+    case SessionChannel::kSpeed:
+    case SessionChannel::kOil:
+    case SessionChannel::kCoolant:
+    case SessionChannel::kFilm:
+      append_session_line(out, origin_ns, e.channel, log.scalar[e.index]);
+      break;
+    case SessionChannel::kPressure:
+      append_session_line(out, origin_ns, log.pressure[e.index]);
+      break;
+    case SessionChannel::kIr:
+      append_session_line(out, origin_ns, log.ir[e.index]);
+      break;
+    case SessionChannel::kCommand:
+      append_session_line(out, origin_ns, log.command[e.index]);
+      break;
+  }
+}
+
+void shift_session_log(SessionLog& log, std::int64_t offset_ns) noexcept {
+  for (SessionEntry& e : log.entries) e.time_ns += offset_ns;
+  for (EncoderSample& s : log.crank) s.time_ns += offset_ns;
+  for (ScalarSample& s : log.scalar) s.time_ns += offset_ns;
+  for (PressureBlock& s : log.pressure) s.time_ns += offset_ns;
+  for (IrFrame& s : log.ir) s.time_ns += offset_ns;
+  for (OperatorCommand& s : log.command) s.time_ns += offset_ns;
+}
+
 void publish(const SessionLog& log, const SessionEntry& e, InputMailbox& mb) noexcept {
   switch (e.channel) {
     case SessionChannel::kCrank:

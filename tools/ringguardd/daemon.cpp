@@ -91,59 +91,17 @@ bool sleep_until(std::int64_t t_ns, const std::atomic<bool>& stop) {
   return false;
 }
 
-// The session-log player: every sample at origin + its time, timestamps moved onto the
-// loop's clock, published and recorded.
-void play(const rt::SessionLog& log, std::int64_t origin_ns, rt::InputMailbox& mb,
-          SessionRecord* rec, const std::atomic<bool>& stop, std::atomic<std::uint64_t>& played) {
+// The session-log player: every sample at its time (the log shifted onto the loop's clock by
+// the caller), published and recorded.
+void play(const rt::SessionLog& log, rt::InputMailbox& mb, SessionRecord* rec,
+          const std::atomic<bool>& stop, std::atomic<std::uint64_t>& played) {
   std::int64_t last_flush = monotonic_ns();
   std::string line;
-  for (const rt::SessionEntry& e : log.entries) {
-    if (!sleep_until(origin_ns + e.time_ns, stop)) break;
-    const std::int64_t origin = rec != nullptr ? rec->origin_ns() : origin_ns;
+  for (const rt::SessionEntry& e : log.entries) {  // the log is on the loop's clock already
+    if (!sleep_until(e.time_ns, stop)) break;
+    rt::publish(log, e, mb);
     line.clear();
-    switch (e.channel) {
-      case rt::SessionChannel::kCrank: {
-        rt::EncoderSample s = log.crank[e.index];
-        s.time_ns += origin_ns;
-        mb.publish_encoder(s);
-        rt::append_session_line(line, origin, s);
-        break;
-      }
-      case rt::SessionChannel::kSpeed:
-      case rt::SessionChannel::kOil:
-      case rt::SessionChannel::kCoolant:
-      case rt::SessionChannel::kFilm: {
-        rt::ScalarSample s = log.scalar[e.index];
-        s.time_ns += origin_ns;
-        if (e.channel == rt::SessionChannel::kSpeed) mb.publish_speed(s);
-        if (e.channel == rt::SessionChannel::kOil) mb.publish_oil_temperature(s);
-        if (e.channel == rt::SessionChannel::kCoolant) mb.publish_coolant_temperature(s);
-        if (e.channel == rt::SessionChannel::kFilm) mb.publish_supplied_film(s);
-        rt::append_session_line(line, origin, e.channel, s);
-        break;
-      }
-      case rt::SessionChannel::kPressure: {
-        rt::PressureBlock s = log.pressure[e.index];
-        s.time_ns += origin_ns;
-        mb.publish_cylinder_pressure(s);
-        rt::append_session_line(line, origin, s);
-        break;
-      }
-      case rt::SessionChannel::kIr: {
-        rt::IrFrame s = log.ir[e.index];
-        s.time_ns += origin_ns;
-        mb.publish_ir(s);
-        rt::append_session_line(line, origin, s);
-        break;
-      }
-      case rt::SessionChannel::kCommand: {
-        rt::OperatorCommand s = log.command[e.index];
-        s.time_ns += origin_ns;
-        mb.publish_command(s);
-        rt::append_session_line(line, origin, s);
-        break;
-      }
-    }
+    if (rec != nullptr) rt::append_session_line(line, rec->origin_ns(), log, e);
     if (rec != nullptr) rec->append_inputs(line);
     played.fetch_add(1, std::memory_order_relaxed);
     const std::int64_t now = monotonic_ns();
@@ -401,10 +359,11 @@ int run_daemon(const DaemonOptions& o) {
   std::atomic<std::uint64_t> played{0};
   std::thread in_thread;
   if (!log.entries.empty()) {
-    in_thread =
-        std::thread([&] { play(log, origin_ns, loop.mailbox(), rec.get(), stop_io, played); });
+    const double length_s = static_cast<double>(log.end_ns()) * 1e-9;
+    rt::shift_session_log(log, origin_ns);  // the session's time 0 = the daemon's start
+    in_thread = std::thread([&] { play(log, loop.mailbox(), rec.get(), stop_io, played); });
     say("playing %zu input samples from %s (%.3f s)", log.entries.size(), o.input_log.c_str(),
-        static_cast<double>(log.end_ns()) * 1e-9);
+        length_s);
   } else if (!inputs_from_can && !inputs_from_dds) {
     say("no input source: every required channel will go stale and the guard fails safe");
   }

@@ -90,6 +90,12 @@ void append_session_line(std::string& out, std::int64_t origin_ns, const Pressur
 void append_session_line(std::string& out, std::int64_t origin_ns, const IrFrame& s);
 void append_session_line(std::string& out, std::int64_t origin_ns, const OperatorCommand& s);
 
+/// The line of one entry of a log (the overloads above, by its channel).
+void append_session_line(std::string& out, std::int64_t origin_ns, const SessionLog& log,
+                         const SessionEntry& e);
+/// Moves every sample of `log` (entries and samples alike) by `offset_ns` in time.
+void shift_session_log(SessionLog& log, std::int64_t offset_ns) noexcept;
+
 /// Publishes one entry into the mailbox.
 void publish(const SessionLog& log, const SessionEntry& e, InputMailbox& mailbox) noexcept;
 
