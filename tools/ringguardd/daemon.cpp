@@ -31,6 +31,7 @@ namespace ringguard::daemon {
 namespace {
 
 bool g_quiet = false;
+constexpr std::size_t kThreadStackBytes = std::size_t{1} << 20;
 
 [[gnu::format(printf, 1, 2)]] void say(const char* fmt, ...) {
   if (g_quiet) return;
@@ -164,6 +165,18 @@ int run_daemon(const DaemonOptions& o) {
   sigaddset(&sigs, SIGINT);
   sigaddset(&sigs, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &sigs, nullptr);
+
+  // Every thread made from here on (ours and Cyclone's) gets a 1 MiB stack instead of
+  // RLIMIT_STACK's 8 MiB: with mlockall(MCL_FUTURE) each new stack is locked and resident
+  // whole. 1 MiB is four times the RT thread's prefaulted 256 KiB.
+  pthread_attr_t attr;
+  if (pthread_attr_init(&attr) == 0) {
+    if (pthread_attr_setstacksize(&attr, kThreadStackBytes) != 0 ||
+        pthread_setattr_default_np(&attr) != 0) {
+      say("warning: could not set the default thread stack size; threads keep RLIMIT_STACK");
+    }
+    pthread_attr_destroy(&attr);
+  }
 
   rt::WallClock clock;
   rt::Loop loop(clock);
