@@ -64,53 +64,25 @@ CEnum enum_to_c(E v) noexcept {
   return static_cast<CEnum>(static_cast<int>(v));
 }
 
+// The idlc-generated C type and topic descriptor of each sample type.
 template <class M>
 struct C;
-template <>
-struct C<RingFilm> {
-  using type = ringguard_RingFilm;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_RingFilm_desc; }
-};
-template <>
-struct C<WearState> {
-  using type = ringguard_WearState;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_WearState_desc; }
-};
-template <>
-struct C<SapphireRisk> {
-  using type = ringguard_SapphireRisk;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_SapphireRisk_desc; }
-};
-template <>
-struct C<LoopStatistics> {
-  using type = ringguard_LoopStatistics;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_LoopStatistics_desc; }
-};
-template <>
-struct C<GuardStatus> {
-  using type = ringguard_GuardStatus;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_GuardStatus_desc; }
-};
-template <>
-struct C<Heartbeat> {
-  using type = ringguard_Heartbeat;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_Heartbeat_desc; }
-};
-template <>
-struct C<EngineState> {
-  using type = ringguard_EngineState;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_EngineState_desc; }
-};
-template <>
-struct C<Command> {
-  using type = ringguard_Command;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_Command_desc; }
-};
-template <>
-struct C<CommandAck> {
-  using type = ringguard_CommandAck;
-  static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_CommandAck_desc; }
-};
+#define RINGGUARD_C_TYPE(M)                                                                \
+  template <>                                                                              \
+  struct C<M> {                                                                            \
+    using type = ringguard_##M;                                                            \
+    static const dds_topic_descriptor_t* desc() noexcept { return &ringguard_##M##_desc; } \
+  };
+RINGGUARD_C_TYPE(RingFilm)
+RINGGUARD_C_TYPE(WearState)
+RINGGUARD_C_TYPE(SapphireRisk)
+RINGGUARD_C_TYPE(LoopStatistics)
+RINGGUARD_C_TYPE(GuardStatus)
+RINGGUARD_C_TYPE(Heartbeat)
+RINGGUARD_C_TYPE(EngineState)
+RINGGUARD_C_TYPE(Command)
+RINGGUARD_C_TYPE(CommandAck)
+#undef RINGGUARD_C_TYPE
 
 void to_c(const RingFilm& m, ringguard_RingFilm& c) noexcept {
   c.engine_id = m.engine_id;

@@ -40,7 +40,7 @@ bus::GuardStateMsg guard_state_message(
   return m;
 }
 
-bus::FilmSummaryMsg film_summary_message(const Telemetry& t, double sigma_m) noexcept {
+bus::FilmSummaryMsg film_summary_message(const Telemetry& t) noexcept {
   bus::FilmSummaryMsg m;
   if (held(t) || t.nodes == 0) return m;  // every signal invalid
   const std::size_t n = std::min<std::size_t>(t.nodes, kMaxRingNodes);
@@ -54,7 +54,6 @@ bus::FilmSummaryMsg film_summary_message(const Telemetry& t, double sigma_m) noe
   }
   m.asperity_share = t.asperity_share;
   m.friction_power_W = t.friction_power_W;
-  (void)sigma_m;  // h/σ arrives computed; σ is kept in the signature for the film map (FD)
   return m;
 }
 

@@ -106,25 +106,34 @@ void to_dds(const GuardStatus& s, std::size_t q,
   out.last_command_sequence = s.last_command_sequence;
 }
 
-int publish_engine_state(const dds::EngineState& m, std::int64_t t_ns, InputMailbox& mb) noexcept {
-  mb.publish_encoder({t_ns, m.crank_angle_deg});
-  mb.publish_speed({t_ns, m.speed_rpm});
-  mb.publish_oil_temperature({t_ns, m.oil_temperature_K});
-  mb.publish_coolant_temperature({t_ns, m.coolant_temperature_K});
-  int n = 4;
-  if (m.pressure_count > 0) {
-    PressureBlock b{};
-    b.time_ns = t_ns;
-    b.count = static_cast<std::uint32_t>(
-        std::min<std::size_t>({m.pressure_count, dds::kPressurePairsMax, kMaxPressureSamples}));
-    for (std::size_t k = 0; k < b.count; ++k) {
-      b.crank_deg[k] = m.pressure_crank_deg[k];
-      b.pressure_Pa[k] = m.cylinder_pressure_Pa[k];
-    }
-    mb.publish_cylinder_pressure(b);
-    ++n;
+EngineStateSamples from_dds(const dds::EngineState& m, std::int64_t t_ns) noexcept {
+  EngineStateSamples s;
+  s.crank = {t_ns, m.crank_angle_deg};
+  s.speed = {t_ns, m.speed_rpm};
+  s.oil = {t_ns, m.oil_temperature_K};
+  s.coolant = {t_ns, m.coolant_temperature_K};
+  s.pressure.time_ns = t_ns;
+  s.pressure.count = static_cast<std::uint32_t>(
+      std::min<std::size_t>({m.pressure_count, dds::kPressurePairsMax, kMaxPressureSamples}));
+  for (std::size_t k = 0; k < s.pressure.count; ++k) {
+    s.pressure.crank_deg[k] = m.pressure_crank_deg[k];
+    s.pressure.pressure_Pa[k] = m.cylinder_pressure_Pa[k];
   }
-  return n;
+  return s;
+}
+
+int publish(const EngineStateSamples& s, InputMailbox& mb) noexcept {
+  mb.publish_encoder(s.crank);
+  mb.publish_speed(s.speed);
+  mb.publish_oil_temperature(s.oil);
+  mb.publish_coolant_temperature(s.coolant);
+  if (s.pressure.count == 0) return 4;
+  mb.publish_cylinder_pressure(s.pressure);
+  return 5;
+}
+
+int publish_engine_state(const dds::EngineState& m, std::int64_t t_ns, InputMailbox& mb) noexcept {
+  return publish(from_dds(m, t_ns), mb);
 }
 
 OperatorCommand from_dds(const dds::Command& m, std::int64_t t_ns) noexcept {

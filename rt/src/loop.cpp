@@ -224,13 +224,15 @@ bool Loop::activate() {
   running_s_ = 0.0;
   wear_copy_at_ = 0;
   cycles_done_.store(0, std::memory_order_relaxed);
-  try {
-    wear_snapshots_.resize(static_cast<std::size_t>(est_->ring().ring_wear_m().size()),
-                           est_->ring().bore_wear_m().size() /
-                               std::max<std::size_t>(est_->ring().ring_wear_m().size(), 1));
-  } catch (const std::exception& e) {
-    fail(std::string("activating the loop: ") + e.what());
-    return false;
+  if (keep_wear_snapshots_) {
+    try {
+      const std::size_t nodes = est_->ring().ring_wear_m().size();
+      wear_snapshots_.resize(nodes,
+                             est_->ring().bore_wear_m().size() / std::max<std::size_t>(nodes, 1));
+    } catch (const std::exception& e) {
+      fail(std::string("activating the loop: ") + e.what());
+      return false;
+    }
   }
   deadline_ns_ = clock_.now_ns() + period_ns_;
   state_ = LoopState::kActive;
@@ -392,7 +394,7 @@ void Loop::step_at(std::int64_t now_ns) noexcept {
     was_held_ = true;
     ++counters_.held_steps;
   }
-  copy_wear_piece(now_ns);
+  if (keep_wear_snapshots_) copy_wear_piece(now_ns);
   // 5. Guard quantities.
   const models::RingEstimator& ring = est_->ring();
   const bool ring_valid = est_status == EstimateStatus::kOk ||

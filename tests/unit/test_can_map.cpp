@@ -69,7 +69,7 @@ TEST(CanMap, TelemetryFramesCarryTheRecordAndNothingWhileHeld) {
   t.stress_ratio = 0.3;
   t.wear_rate_max_m_per_s = 2e-12;
   t.bore_wear_max_m = 3e-9;
-  const bus::FilmSummaryMsg f = through_the_wire(rt::film_summary_message(t, 0.3e-6));
+  const bus::FilmSummaryMsg f = through_the_wire(rt::film_summary_message(t));
   EXPECT_NEAR(f.film_min_m, 0.4e-6, 0.01e-6);  // resolution 0.02 µm
   EXPECT_NEAR(f.film_ratio_min, 1.34, 0.01);
   EXPECT_EQ(f.film_ratio_node, 1);
@@ -87,7 +87,7 @@ TEST(CanMap, TelemetryFramesCarryTheRecordAndNothingWhileHeld) {
   EXPECT_NEAR(w.bore_wear_max_m, 3e-9, 0.1e-9);
   EXPECT_TRUE(std::isnan(w.ring_wear_m));
   t.estimate = rt::EstimateStatus::kHeld;
-  const bus::FilmSummaryMsg held = through_the_wire(rt::film_summary_message(t, 0.3e-6));
+  const bus::FilmSummaryMsg held = through_the_wire(rt::film_summary_message(t));
   EXPECT_TRUE(std::isnan(held.film_ratio_min));
   EXPECT_TRUE(std::isnan(held.film_min_m));
   EXPECT_TRUE(std::isnan(held.asperity_share));

@@ -14,25 +14,13 @@ namespace {
 constexpr std::int64_t kSlowPeriodNs = 100'000'000;  // RG_Heartbeat and RG_Wear: 100 ms
 constexpr std::uint8_t kMaxCounterStep = 2;          // a sender deferring one frame is fine
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
-std::size_t ir_zones_of(const rt::Loop& loop) {
-  const auto& s = loop.config().sapphire;
-  const std::size_t z =
-      static_cast<std::size_t>(s.ir_zones_around) * static_cast<std::size_t>(s.ir_zones_axial);
-  return std::min(z, rt::kMaxIrZones);
-}
 }  // namespace
 
 CanAdapter::CanAdapter(std::string interface, rt::Loop& loop, SessionRecord* record)
     : interface_(std::move(interface)),
       loop_(loop),
       record_(record),
-      mapper_(ir_zones_of(loop)),
+      mapper_(loop.ir_zone_count()),
       monitors_{bus::CounterMonitor(kMaxCounterStep), bus::CounterMonitor(kMaxCounterStep),
                 bus::CounterMonitor(kMaxCounterStep), bus::CounterMonitor(kMaxCounterStep)} {
   last_reason_.fill(rt::GuardReason::kExceeded);
@@ -69,11 +57,10 @@ bool CanAdapter::open(std::string& error) {
 }
 
 void CanAdapter::start() {
-  timespec rt{}, mono{};
+  timespec rt{};
   clock_gettime(CLOCK_REALTIME, &rt);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  realtime_offset_ns_ = (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1000000000 +
-                        (rt.tv_nsec - mono.tv_nsec);
+  realtime_offset_ns_ =
+      static_cast<std::int64_t>(rt.tv_sec) * 1000000000 + rt.tv_nsec - clock_.now_ns();
   stop_.store(false);
   thread_ = std::thread([this] { receive_loop(); });
 }
@@ -99,7 +86,7 @@ void CanAdapter::receive_loop() {
       // The kernel's receive time (SO_TIMESTAMP: CLOCK_REALTIME) on the loop's clock
       // (CLOCK_MONOTONIC): taken when the frame arrived, not when this thread got to it.
       std::int64_t t = tf.time_ns - realtime_offset_ns_;
-      const std::int64_t now = monotonic_ns();
+      const std::int64_t now = clock_.now_ns();
       if (tf.time_ns <= 0 || t > now || t < now - 1'000'000'000) t = now;  // no usable stamp
       const std::int64_t origin = record_ != nullptr ? record_->origin_ns() : 0;
       line.clear();
@@ -173,8 +160,7 @@ void CanAdapter::on_event(const rt::GuardEvent& e) {
 }
 
 void CanAdapter::on_telemetry(const rt::Telemetry& t) {
-  const double sigma = 0.0;  // h/σ arrives computed in the record
-  outbox_->post(rt::film_summary_message(t, sigma));
+  outbox_->post(rt::film_summary_message(t));
   outbox_->post(rt::sapphire_risk_message(t));
   outbox_->post(rt::sapphire_thermal_message(t));
   last_telemetry_ = t;

@@ -27,6 +27,7 @@
 #include "ringguard/bus/can_outbox.hpp"
 #include "ringguard/bus/socketcan.hpp"
 #include "ringguard/rt/can_map.hpp"
+#include "ringguard/rt/clock.hpp"
 #include "ringguard/rt/loop.hpp"
 #include "session_record.hpp"
 
@@ -70,6 +71,7 @@ class CanAdapter {
 
   std::string interface_;
   rt::Loop& loop_;
+  rt::WallClock clock_;  // the loop's clock (CLOCK_MONOTONIC)
   SessionRecord* record_;
   bus::SocketCan rx_, tx_;
   std::unique_ptr<bus::CanOutbox> outbox_;

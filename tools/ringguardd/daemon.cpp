@@ -52,10 +52,10 @@ constexpr std::size_t kThreadStackBytes = std::size_t{1} << 20;
   va_end(ap);
 }
 
+// The loop's clock (rt::WallClock: CLOCK_MONOTONIC), for the non-RT threads' timing.
 std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  thread_local rt::WallClock clock;
+  return clock.now_ns();
 }
 
 std::string utc_stamp() {
@@ -118,11 +118,9 @@ void play(const rt::SessionLog& log, rt::InputMailbox& mb, SessionRecord* rec,
 struct Shared {
   std::mutex m;
   rt::GuardLevel level{rt::GuardLevel::kOk};
-  std::uint64_t telemetry{0}, statuses{0}, events{0}, health{0};
+  std::uint64_t telemetry{0}, statuses{0}, events{0};
   std::uint64_t overruns{0};
   std::uint64_t state_saves{0}, state_save_failures{0};
-  double running_s{0.0};
-  std::string last_save_error;
 };
 
 rt::WearState state_from(const rt::WearSnapshot& s, const std::string& hash, std::uint32_t nodes,
@@ -186,6 +184,7 @@ int run_daemon(const DaemonOptions& o) {
     complain("%s", loop.error().c_str());
     return 1;
   }
+  loop.keep_wear_snapshots(!o.state_path.empty());
   if (!loop.activate()) {
     complain("activate: %s", loop.error().c_str());
     return 1;
@@ -349,7 +348,6 @@ int run_daemon(const DaemonOptions& o) {
             ++shared.state_saves;
           } else {
             ++shared.state_save_failures;
-            shared.last_save_error = err;
           }
           if (!ok) complain("saving the wear state: %s", err.c_str());
         }
@@ -359,7 +357,6 @@ int run_daemon(const DaemonOptions& o) {
         shared.telemetry += nt;
         shared.statuses += ns;
         shared.events += ne;
-        shared.health += nh;
         if (have_level) shared.level = level;
         if (nh > 0) shared.overruns = overruns;
       }
@@ -482,6 +479,8 @@ int run_daemon(const DaemonOptions& o) {
         "  \"final_guard_level\": \"%s\",\n  \"running_hours\": %.9g,\n  \"state_saves\": %llu,\n"
         "  \"can_frames_accepted\": %llu,\n  \"can_frames_rejected\": %llu,\n"
         "  \"can_guard_frames_sent\": %llu,\n  \"can_telemetry_dropped\": %llu,\n"
+        "  \"dds_inputs_received\": %llu,\n  \"dds_command_acks\": %llu,\n"
+        "  \"state_save_failures\": %llu,\n"
         "  \"stop_seconds\": %.6f\n}\n",
         cfg_name.c_str(), hash.c_str(), o.artefact_path.c_str(), o.input_log.c_str(), why,
         static_cast<unsigned long long>(lc.steps), static_cast<unsigned long long>(lc.overruns),
@@ -495,7 +494,9 @@ int run_daemon(const DaemonOptions& o) {
         static_cast<unsigned long long>(can ? can->counters().rejected : 0),
         static_cast<unsigned long long>(can ? can->outbox_counters().guard_sent : 0),
         static_cast<unsigned long long>(can ? can->outbox_counters().telemetry_dropped : 0),
-        stop_s);
+        static_cast<unsigned long long>(dds ? dds->inputs_received() : 0),
+        static_cast<unsigned long long>(dds ? dds->acks_sent() : 0),
+        static_cast<unsigned long long>(shared.state_save_failures), stop_s);
     if (!rec->write_summary(b)) complain("cannot write session.json in %s", rec->folder().c_str());
   }
   loop.deactivate();

@@ -13,11 +13,6 @@ namespace dds = bus::dds;
 namespace {
 constexpr std::int64_t kHeartbeatPeriodNs = 100'000'000;
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 }  // namespace
 
 DdsAdapter::DdsAdapter(rt::Loop& loop, SessionRecord* record, bool inputs)
@@ -99,27 +94,18 @@ void DdsAdapter::tick(std::int64_t now_ns) {
 
 void DdsAdapter::on_engine_state(const dds::EngineState& m) noexcept {
   if (!take_inputs_) return;
-  const std::int64_t t = monotonic_ns();  // the loop's WallClock: CLOCK_MONOTONIC
-  (void)rt::publish_engine_state(m, t, loop_.mailbox());
+  const rt::EngineStateSamples s = rt::from_dds(m, clock_.now_ns());
+  (void)rt::publish(s, loop_.mailbox());
   inputs_.fetch_add(1, std::memory_order_relaxed);
   if (record_ == nullptr) return;
   try {
     std::string line;
     const std::int64_t o = record_->origin_ns();
-    rt::append_session_line(line, o, rt::EncoderSample{t, m.crank_angle_deg});
-    rt::append_session_line(line, o, rt::SessionChannel::kSpeed, {t, m.speed_rpm});
-    rt::append_session_line(line, o, rt::SessionChannel::kOil, {t, m.oil_temperature_K});
-    rt::append_session_line(line, o, rt::SessionChannel::kCoolant, {t, m.coolant_temperature_K});
-    if (m.pressure_count > 0) {
-      rt::PressureBlock b{};
-      b.time_ns = t;
-      b.count = std::min<std::uint32_t>(m.pressure_count, rt::kMaxPressureSamples);
-      for (std::size_t k = 0; k < b.count; ++k) {
-        b.crank_deg[k] = m.pressure_crank_deg[k];
-        b.pressure_Pa[k] = m.cylinder_pressure_Pa[k];
-      }
-      rt::append_session_line(line, o, b);
-    }
+    rt::append_session_line(line, o, s.crank);
+    rt::append_session_line(line, o, rt::SessionChannel::kSpeed, s.speed);
+    rt::append_session_line(line, o, rt::SessionChannel::kOil, s.oil);
+    rt::append_session_line(line, o, rt::SessionChannel::kCoolant, s.coolant);
+    if (s.pressure.count > 0) rt::append_session_line(line, o, s.pressure);
     record_->append_inputs(line);
   } catch (...) {  // an allocation failure costs the record line, never the sample
   }
@@ -127,7 +113,7 @@ void DdsAdapter::on_engine_state(const dds::EngineState& m) noexcept {
 
 void DdsAdapter::on_command(const dds::Command& m) noexcept {
   if (!take_inputs_) return;
-  const std::int64_t t = monotonic_ns();
+  const std::int64_t t = clock_.now_ns();
   {
     std::lock_guard<std::mutex> lock(pending_mutex_);
     if (pending_) {  // replaced before the loop saw it: answered now, never left hanging

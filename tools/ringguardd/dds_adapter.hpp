@@ -22,6 +22,7 @@
 
 #include "ringguard/bus/dds_bus.hpp"
 #include "ringguard/bus/dds_cyclone.hpp"
+#include "ringguard/rt/clock.hpp"
 #include "ringguard/rt/dds_map.hpp"
 #include "ringguard/rt/loop.hpp"
 #include "session_record.hpp"
@@ -56,6 +57,7 @@ class DdsAdapter final : public bus::dds::BusHandler {
 
  private:
   rt::Loop& loop_;
+  rt::WallClock clock_;  // the loop's clock (CLOCK_MONOTONIC), for input timestamps
   SessionRecord* record_;
   bool take_inputs_;
   std::unique_ptr<bus::dds::CycloneBus> bus_;

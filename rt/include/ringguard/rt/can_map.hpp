@@ -39,7 +39,7 @@ namespace ringguard::rt {
 
 [[nodiscard]] bus::GuardStateMsg guard_state_message(
     const GuardStatus& s, const std::array<GuardReason, kQuantityCount>& last_reason) noexcept;
-[[nodiscard]] bus::FilmSummaryMsg film_summary_message(const Telemetry& t, double sigma_m) noexcept;
+[[nodiscard]] bus::FilmSummaryMsg film_summary_message(const Telemetry& t) noexcept;
 [[nodiscard]] bus::SapphireRiskMsg sapphire_risk_message(const Telemetry& t) noexcept;
 [[nodiscard]] bus::SapphireThermalMsg sapphire_thermal_message(const Telemetry& t) noexcept;
 [[nodiscard]] bus::WearMsg wear_message(const Telemetry& t, double ring_wear_max_m) noexcept;

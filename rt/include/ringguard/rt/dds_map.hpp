@@ -44,8 +44,17 @@ void to_dds(const GuardStatus& s, std::size_t q,
             const std::array<bus::dds::GuardReason, kQuantityCount>& last_reason,
             bus::dds::GuardStatus& out) noexcept;
 
-/// Publishes an EngineState into the mailbox (time `t_ns` on the loop clock); returns the
-/// samples written.
+/// The loop's samples of an EngineState received at `t_ns` (loop clock).
+struct EngineStateSamples {
+  EncoderSample crank;
+  ScalarSample speed, oil, coolant;
+  PressureBlock pressure;  ///< count 0: the sample carried no pairs
+};
+[[nodiscard]] EngineStateSamples from_dds(const bus::dds::EngineState& m,
+                                          std::int64_t t_ns) noexcept;
+/// Publishes them into the mailbox; returns the samples written (4, or 5 with pressure).
+int publish(const EngineStateSamples& s, InputMailbox& mb) noexcept;
+/// from_dds + publish.
 int publish_engine_state(const bus::dds::EngineState& m, std::int64_t t_ns,
                          InputMailbox& mb) noexcept;
 /// The loop-side command of a DDS command (its sequence made unique per sender is the

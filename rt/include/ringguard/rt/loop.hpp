@@ -230,7 +230,10 @@ class Loop {
   /// published map was copied over the last ⌈(N·M + N)/kWearCopyPerStep⌉ steps (22 at
   /// 91 × 120: 2.2 ms) and no value in it is older than that; wear only grows, so a saved
   /// snapshot never over-states it.
+  /// Only kept when asked for before activate() (a state saver exists): otherwise the step
+  /// copies nothing.
   [[nodiscard]] WearSnapshots& wear_snapshots() noexcept { return wear_snapshots_; }
+  void keep_wear_snapshots(bool on) noexcept { keep_wear_snapshots_ = on; }
   /// Engine running time (tracker valid, speed ≥ kRunningRpm), restored + this run (s).
   [[nodiscard]] double running_s() const noexcept { return running_s_; }
   static constexpr std::size_t kWearCopyPerStep = 512;
@@ -269,6 +272,9 @@ class Loop {
   /// the gas pattern input at its design value, the camera period); configured loops only.
   /// Its spans point into the artefact and this loop.
   [[nodiscard]] models::CylinderCouplingView coupling() const noexcept;
+  /// Zones an IR frame carries (sapphire.ir_zones_around × ir_zones_axial; 0 with the
+  /// channel off).
+  [[nodiscard]] std::size_t ir_zone_count() const noexcept;
   /// Steps between telemetry / status / health records.
   [[nodiscard]] std::uint64_t telemetry_every_steps() const noexcept { return tel_every_; }
 
@@ -276,7 +282,6 @@ class Loop {
   void step_at(std::int64_t now_ns) noexcept;
   [[nodiscard]] double measured_pressure_Pa(double crank_deg, bool& ok) const noexcept;
   void fail(const std::string& why);
-  [[nodiscard]] std::size_t ir_zone_count() const noexcept;
   void copy_wear_piece(std::int64_t now_ns) noexcept;
 
   Clock& clock_;
@@ -326,6 +331,7 @@ class Loop {
   std::atomic<std::uint64_t> cycles_done_{0};
   WearSnapshots wear_snapshots_;
   std::size_t wear_copy_at_{0};  // next value of the snapshot being filled (bore, then ring)
+  bool keep_wear_snapshots_{false};
   double running_s_{0.0};
 };
 
