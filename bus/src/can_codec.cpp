@@ -196,6 +196,8 @@ constexpr Phys kEsSpeed{25, 16, 0.25, 0.0, 65534};
 constexpr Phys kPrCylinder{8, 16, 500.0, 0.0, 65534};
 constexpr Phys kPrIntake{24, 16, 10.0, 0.0, 65534};
 constexpr Phys kPrRingBack{40, 16, 500.0, 0.0, 65534};
+// TC_OilFilm
+constexpr Phys kOfSuppliedFilm{8, 16, 1e-9, 0.0, 65534};
 // TC_Temperatures (multiplexed by TT_Group)
 constexpr unsigned kTtGroupStart = 4, kTtGroupLen = 4;
 constexpr Phys kTtOil{8, 16, 0.01, 0.0, 65534};
@@ -259,6 +261,8 @@ const char* can_message_name(std::uint32_t id) noexcept {
       return "TC_EngineState";
     case kIdPressures:
       return "TC_Pressures";
+    case kIdOilFilm:
+      return "TC_OilFilm";
     case kIdTemperatures:
       return "TC_Temperatures";
     case kIdFilmSummary:
@@ -479,6 +483,22 @@ CanStatus decode(const CanFrame& f, PressuresMsg& m) noexcept {
   m.cylinder_pressure_Pa = d.phys(kPrCylinder);
   m.intake_pressure_Pa = d.phys(kPrIntake);
   m.ring_back_pressure_Pa = d.phys(kPrRingBack);
+  return d.status();
+}
+
+// ---- TC_OilFilm ----
+
+CanStatus encode(const OilFilmMsg& m, CanFrame& f) noexcept {
+  Encoder e;
+  e.phys(kOfSuppliedFilm, m.supplied_film_m);
+  return e.finish(kIdOilFilm, m.counter, f);
+}
+
+CanStatus decode(const CanFrame& f, OilFilmMsg& m) noexcept {
+  if (const CanStatus s = check_frame(f, kIdOilFilm); s != CanStatus::kOk) return s;
+  Decoder d(f);
+  m.counter = d.counter();
+  m.supplied_film_m = d.phys(kOfSuppliedFilm);
   return d.status();
 }
 

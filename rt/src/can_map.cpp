@@ -123,6 +123,13 @@ CanInputResult CanInputMapper::pressures(const bus::PressuresMsg& m, std::int64_
   return {1};
 }
 
+CanInputResult CanInputMapper::oil_film(const bus::OilFilmMsg& m, std::int64_t t_ns,
+                                        InputMailbox& mb) noexcept {
+  film_ = {t_ns, m.supplied_film_m};
+  mb.publish_supplied_film(film_);
+  return {1};
+}
+
 CanInputResult CanInputMapper::temperatures(const bus::TemperaturesMsg& m, std::int64_t t_ns,
                                             InputMailbox& mb) noexcept {
   switch (m.group) {

@@ -176,6 +176,7 @@ void signals(const PressuresMsg& m, Json& j) {
   j.field("PR_IntakePressure", m.intake_pressure_Pa);
   j.field("PR_RingBackPressure", m.ring_back_pressure_Pa);
 }
+void signals(const OilFilmMsg& m, Json& j) { j.field("OF_SuppliedFilm", m.supplied_film_m); }
 void signals(const TemperaturesMsg& m, Json& j) {
   j.field_int("TT_Group", code(m.group));
   switch (m.group) {
@@ -345,6 +346,15 @@ std::vector<Vector> make_vectors() {
     add(v, m, next());
   }
   {
+    OilFilmMsg m;
+    m.supplied_film_m = 0.3e-6;
+    add(v, m, next());
+    m.supplied_film_m = 1e-3;  // saturates at 65.534 µm
+    add(v, m, next());
+    m.supplied_film_m = kNaN;
+    add(v, m, next());
+  }
+  {
     TemperaturesMsg m;
     m.group = TemperatureGroup::kFluids;
     m.oil_K = 353.15;
@@ -410,6 +420,9 @@ std::string decode_json(const CanFrame& f, CanStatus& status) {
       break;
     case kIdPressures:
       emit(PressuresMsg{});
+      break;
+    case kIdOilFilm:
+      emit(OilFilmMsg{});
       break;
     case kIdTemperatures:
       emit(TemperaturesMsg{});

@@ -256,6 +256,20 @@ TEST(CanCodec, RoundTripEveryMessage) {
     EXPECT_TRUE(WithinHalfStep(b.ring_back_pressure_Pa, m.ring_back_pressure_Pa, 500.0));
   }
   {
+    OilFilmMsg m;
+    m.counter = 5;
+    m.supplied_film_m = 0.3e-6;  // raw 300 = 0x012C at bits 8…23 (1 nm per bit)
+    CanFrame f;
+    ASSERT_EQ(encode(m, f), CanStatus::kOk);
+    EXPECT_EQ(f.can_id, 0x102U);
+    const std::array<std::uint8_t, 7> want{0x05, 0x2C, 0x01, 0, 0, 0, 0};
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(f.data[i], want[i]) << "byte " << i;
+    const auto b = round_trip(m);
+    EXPECT_TRUE(WithinHalfStep(b.supplied_film_m, m.supplied_film_m, 1e-9));
+    m.supplied_film_m = kNoValue;
+    EXPECT_TRUE(std::isnan(round_trip(m).supplied_film_m));
+  }
+  {
     TemperaturesMsg m;
     m.counter = 11;
     m.group = TemperatureGroup::kFluids;

@@ -116,7 +116,7 @@ ringguard::models::InputsConfig inputs() {
   c.coolant_temperature = {InputMode::kOptional, 253.15, 393.15, 0.0, 1.0};
   c.cylinder_pressure = {InputMode::kOptional, 1e3, 2e7, 0.0, 0.010};
   c.ir_zones = {InputMode::kOptional, 253.15, 773.15, 0.0, 0.5};
-  c.supplied_film = {InputMode::kOff, 0.0, 1e-4, 0.0, 0.5};
+  c.supplied_film = {InputMode::kOptional, 0.0, 1e-4, 0.0, 0.5};
   c.crank_angle.stale_after_s = 0.02;
   return c;
 }
@@ -149,6 +149,13 @@ TEST(CanMap, InputsReachTheLoopsReader) {
   EXPECT_EQ(map.temperatures(ir, t + 4000, mb).samples, 1);
   EXPECT_EQ(map.ir_frames(), 1U);
   EXPECT_EQ(map.command({0, bus::OperatorCommandCode::kReset, 7}, t + 5000, mb).samples, 1);
+  // The LIF film (TC_OilFilm) decoded from a frame: the supplied-film channel.
+  bus::CanFrame film_frame;
+  ASSERT_EQ(bus::encode(bus::OilFilmMsg{3, 0.25e-6}, film_frame), bus::CanStatus::kOk);
+  bus::OilFilmMsg film;
+  ASSERT_EQ(bus::decode(film_frame, film), bus::CanStatus::kOk);
+  EXPECT_EQ(map.oil_film(film, t + 6000, mb).samples, 1);
+  EXPECT_EQ(map.last_film().time_ns, t + 6000);
 
   reader.read(t + 10'000, snap);
   EXPECT_EQ(snap.of(rt::Channel::kCrankAngle), rt::ChannelStatus::kValid);
@@ -164,6 +171,8 @@ TEST(CanMap, InputsReachTheLoopsReader) {
   EXPECT_EQ(snap.of(rt::Channel::kIrZones), rt::ChannelStatus::kValid);
   EXPECT_EQ(snap.ir.count, 5U);
   EXPECT_DOUBLE_EQ(snap.ir.zone_K[4], 354.0);
+  EXPECT_EQ(snap.of(rt::Channel::kSuppliedFilm), rt::ChannelStatus::kValid);
+  EXPECT_NEAR(snap.supplied_film_m.value, 0.25e-6, 0.5e-9);  // 1 nm resolution on the bus
   EXPECT_TRUE(snap.command_new);
   EXPECT_EQ(snap.command.sequence, 7U);
   EXPECT_EQ(snap.command.code, rt::CommandCode::kResetGuard);

@@ -22,15 +22,17 @@ CanAdapter::CanAdapter(std::string interface, rt::Loop& loop, SessionRecord* rec
       record_(record),
       mapper_(loop.ir_zone_count()),
       monitors_{bus::CounterMonitor(kMaxCounterStep), bus::CounterMonitor(kMaxCounterStep),
-                bus::CounterMonitor(kMaxCounterStep), bus::CounterMonitor(kMaxCounterStep)} {
+                bus::CounterMonitor(kMaxCounterStep), bus::CounterMonitor(kMaxCounterStep),
+                bus::CounterMonitor(kMaxCounterStep)} {
   last_reason_.fill(rt::GuardReason::kExceeded);
 }
 
 CanAdapter::~CanAdapter() { stop(); }
 
 bool CanAdapter::open(std::string& error) {
-  const std::array<bus::CanFilter, 4> inputs{bus::exact_standard_filter(bus::kIdEngineState),
+  const std::array<bus::CanFilter, 5> inputs{bus::exact_standard_filter(bus::kIdEngineState),
                                              bus::exact_standard_filter(bus::kIdPressures),
+                                             bus::exact_standard_filter(bus::kIdOilFilm),
                                              bus::exact_standard_filter(bus::kIdTemperatures),
                                              bus::exact_standard_filter(bus::kIdOperatorCommand)};
   bus::SocketCanOptions ro;
@@ -110,6 +112,15 @@ void CanAdapter::receive_loop() {
           if (bus::is_accepted(st)) {
             r = mapper_.pressures(m, t, mb);
             if (r.samples > 0) rt::append_session_line(line, origin, mapper_.last_pressure());
+          }
+          break;
+        }
+        case bus::kIdOilFilm: {
+          bus::OilFilmMsg m;
+          st = bus::decode_checked(tf.frame, m, monitors_[4]);
+          if (bus::is_accepted(st)) {
+            r = mapper_.oil_film(m, t, mb);
+            rt::append_session_line(line, origin, rt::SessionChannel::kFilm, mapper_.last_film());
           }
           break;
         }

@@ -76,7 +76,8 @@ class CanAdapter {
   bus::SocketCan rx_, tx_;
   std::unique_ptr<bus::CanOutbox> outbox_;
   rt::CanInputMapper mapper_;
-  std::array<bus::CounterMonitor, 4> monitors_;  // engine, pressures, temperatures, command
+  std::array<bus::CounterMonitor, 5> monitors_;  // engine, pressures, temperatures, command,
+                                                 // oil film
   std::array<rt::GuardReason, rt::kQuantityCount> last_reason_{};
   rt::HealthRecord health_{};
   rt::Telemetry last_telemetry_{};

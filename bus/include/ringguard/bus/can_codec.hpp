@@ -76,6 +76,7 @@ CanStatus encode(const SapphireThermalMsg& m, CanFrame& f) noexcept;
 CanStatus encode(const WearMsg& m, CanFrame& f) noexcept;
 CanStatus encode(const EngineStateMsg& m, CanFrame& f) noexcept;
 CanStatus encode(const PressuresMsg& m, CanFrame& f) noexcept;
+CanStatus encode(const OilFilmMsg& m, CanFrame& f) noexcept;
 CanStatus encode(const TemperaturesMsg& m, CanFrame& f) noexcept;
 CanStatus encode(const OperatorCommandMsg& m, CanFrame& f) noexcept;
 
@@ -88,6 +89,7 @@ CanStatus decode(const CanFrame& f, SapphireThermalMsg& m) noexcept;
 CanStatus decode(const CanFrame& f, WearMsg& m) noexcept;
 CanStatus decode(const CanFrame& f, EngineStateMsg& m) noexcept;
 CanStatus decode(const CanFrame& f, PressuresMsg& m) noexcept;
+CanStatus decode(const CanFrame& f, OilFilmMsg& m) noexcept;
 CanStatus decode(const CanFrame& f, TemperaturesMsg& m) noexcept;
 CanStatus decode(const CanFrame& f, OperatorCommandMsg& m) noexcept;
 
@@ -125,6 +127,10 @@ constexpr std::uint32_t can_id_of<EngineStateMsg>() noexcept {
 template <>
 constexpr std::uint32_t can_id_of<PressuresMsg>() noexcept {
   return kIdPressures;
+}
+template <>
+constexpr std::uint32_t can_id_of<OilFilmMsg>() noexcept {
+  return kIdOilFilm;
 }
 template <>
 constexpr std::uint32_t can_id_of<TemperaturesMsg>() noexcept {

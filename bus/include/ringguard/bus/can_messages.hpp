@@ -30,6 +30,7 @@ inline constexpr std::uint32_t kIdHeartbeat = 0x0A1;
 inline constexpr std::uint32_t kIdOperatorCommand = 0x0A8;
 inline constexpr std::uint32_t kIdEngineState = 0x100;
 inline constexpr std::uint32_t kIdPressures = 0x101;
+inline constexpr std::uint32_t kIdOilFilm = 0x102;
 inline constexpr std::uint32_t kIdTemperatures = 0x110;
 inline constexpr std::uint32_t kIdFilmSummary = 0x180;
 inline constexpr std::uint32_t kIdSapphireRisk = 0x181;
@@ -149,6 +150,12 @@ struct PressuresMsg {
   double cylinder_pressure_Pa{kNoValue};   ///< (Pa), 0…32.767 MPa
   double intake_pressure_Pa{kNoValue};     ///< intake / boost (Pa), 0…655.34 kPa
   double ring_back_pressure_Pa{kNoValue};  ///< behind the top ring (Pa), 0…32.767 MPa
+};
+
+/// TC_OilFilm (0x102): every 10 ms when the optical setup measures the bore film (LIF).
+struct OilFilmMsg {
+  std::uint8_t counter{0};
+  double supplied_film_m{kNoValue};  ///< film just above the top ring (m), 0…65.534 µm
 };
 
 /// TT_Group: the multiplexer of TC_Temperatures.

@@ -18,6 +18,7 @@
 //   TC_EngineState  → an encoder sample (crank angle) and a speed sample;
 //   TC_Pressures    → a one-pair cylinder-pressure block at the newest crank angle received
 //                     (none before the first engine state);
+//   TC_OilFilm      → a measured supplied-film sample (LIF);
 //   TC_Temperatures → group 0: oil and coolant samples; group 1: IR zones, assembled into a
 //                     frame that is published when every zone 0 … zones−1 has arrived since
 //                     the last one (a zone out of range or a restart at zone 0 with gaps
@@ -61,6 +62,7 @@ class CanInputMapper {
                               InputMailbox& mb) noexcept;
   CanInputResult pressures(const bus::PressuresMsg& m, std::int64_t t_ns,
                            InputMailbox& mb) noexcept;
+  CanInputResult oil_film(const bus::OilFilmMsg& m, std::int64_t t_ns, InputMailbox& mb) noexcept;
   CanInputResult temperatures(const bus::TemperaturesMsg& m, std::int64_t t_ns,
                               InputMailbox& mb) noexcept;
   CanInputResult command(const bus::OperatorCommandMsg& m, std::int64_t t_ns,
@@ -72,6 +74,7 @@ class CanInputMapper {
   [[nodiscard]] const PressureBlock& last_pressure() const noexcept { return pressure_; }
   [[nodiscard]] const ScalarSample& last_oil() const noexcept { return oil_; }
   [[nodiscard]] const ScalarSample& last_coolant() const noexcept { return coolant_; }
+  [[nodiscard]] const ScalarSample& last_film() const noexcept { return film_; }
   [[nodiscard]] const IrFrame& last_ir() const noexcept { return ir_; }
   [[nodiscard]] const OperatorCommand& last_command() const noexcept { return command_; }
   /// IR frames published / assemblies abandoned (a gap or a zone out of range).
@@ -83,7 +86,7 @@ class CanInputMapper {
   bool have_angle_{false};
   double angle_deg_{0.0};
   EncoderSample encoder_{};
-  ScalarSample speed_{}, oil_{}, coolant_{};
+  ScalarSample speed_{}, oil_{}, coolant_{}, film_{};
   PressureBlock pressure_{};
   IrFrame assembling_{}, ir_{};
   std::size_t next_zone_{0};
