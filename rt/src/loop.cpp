@@ -212,6 +212,9 @@ bool Loop::activate() {
   }
   snap_ = InputSnapshot{};
   gin_ = GuardInputs{};
+  film_env_.reset();
+  share_env_.reset();
+  wear_env_.reset();
   tel_ = Telemetry{};
   status_ = GuardStatus{};
   health_ = HealthRecord{};
@@ -415,9 +418,11 @@ void Loop::step_at(std::int64_t now_ns) noexcept {
   const double film_ratio = ring_valid ? h_lo / sigma_m_ : kNaN;
   const double share = ring_valid ? (sum_t > 0.0 ? sum_a / sum_t : 0.0) : kNaN;
   const double wear = ring_valid ? w_hi / ring_width_m_ : kNaN;
-  gin_.at(AnalogQuantity::kFilmRatio) = film_ratio;
-  gin_.at(AnalogQuantity::kAsperityShare) = share;
-  gin_.at(AnalogQuantity::kWearRate) = wear;
+  // The guard judges the worst of the last cycle (cycle_envelope.hpp: the film quantities
+  // alternate stroke by stroke, a stroke being shorter than the on-delays).
+  gin_.at(AnalogQuantity::kFilmRatio) = film_env_.update(ce.angle_deg, film_ratio);
+  gin_.at(AnalogQuantity::kAsperityShare) = share_env_.update(ce.angle_deg, share);
+  gin_.at(AnalogQuantity::kWearRate) = wear_env_.update(ce.angle_deg, wear);
   const models::SapphireRiskModel& th = est_->thermal();
   const models::SapphireRisk& risk = th.risk();
   const bool th_ok = !thermal_failed(th.status());

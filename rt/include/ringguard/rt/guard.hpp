@@ -61,9 +61,12 @@ using GuardLevel = models::GuardLevel;
 
 /// The analog quantities, in this order in GuardInputs::value.
 enum class AnalogQuantity : std::uint8_t {
-  kFilmRatio = 0,       ///< minimum h/σ over the ring nodes (dimensionless), alarms LOW
-  kAsperityShare,       ///< asperity load / total ring load (dimensionless), HIGH
-  kWearRate,            ///< highest Archard wear depth rate on the bore (m/s), HIGH
+  kFilmRatio = 0,       ///< minimum h/σ over the ring nodes (dimensionless), alarms LOW;
+                        ///< the loop gives the minimum over the last cycle (cycle_envelope.hpp)
+  kAsperityShare,       ///< asperity load / total ring load (dimensionless), HIGH; the loop
+                        ///< gives the maximum over the last cycle
+  kWearRate,            ///< highest Archard wear depth rate on the bore (m/s), HIGH; the loop
+                        ///< gives the maximum over the last cycle
   kSurfaceTemperature,  ///< highest sapphire surface temperature (K), HIGH
   kThroughWallDelta,    ///< largest through-wall |ΔT| (K), HIGH
   kStressRatio,         ///< thermal stress / allowed stress (dimensionless), HIGH

@@ -66,6 +66,7 @@
 #include "ringguard/rt/artefact.hpp"
 #include "ringguard/rt/clock.hpp"
 #include "ringguard/rt/crank_tracker.hpp"
+#include "ringguard/rt/cycle_envelope.hpp"
 #include "ringguard/rt/guard.hpp"
 #include "ringguard/rt/inputs.hpp"
 #include "ringguard/rt/loop_stats.hpp"
@@ -110,7 +111,8 @@ struct Telemetry {
   std::uint16_t nodes{0};
   std::array<double, kMaxRingNodes> h_min_m{};       ///< first `nodes` used
   std::array<std::uint8_t, kMaxRingNodes> regime{};  ///< models::Regime per node
-  double film_ratio_min{0.0};                        ///< min h/σ
+  double film_ratio_min{0.0};                        ///< min h/σ now (the guard judges the
+                                                     ///< minimum over the last cycle)
   std::uint16_t film_ratio_node{0};
   double asperity_share{0.0};
   double friction_power_W{0.0};       ///< total over the ring
@@ -315,6 +317,8 @@ class Loop {
   // Run state.
   InputSnapshot snap_;
   GuardInputs gin_;
+  // The tribology quantities the guard judges: their worst over the last cycle.
+  CycleEnvelope film_env_{Worst::kMin}, share_env_{Worst::kMax}, wear_env_{Worst::kMax};
   Telemetry tel_;
   GuardStatus status_;
   HealthRecord health_;
