@@ -11,6 +11,15 @@ ringguard_warnings(ringguard_config)
 
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/ringguard/version.hpp @ONLY)
 
+# The test-cell session simulator (`ringguard sim`, tests): offline physics, rt's session-log
+# writer and bus/'s CAN codec; never linked into the daemon.
+add_library(ringguard_sim STATIC sim/test_cell_sim.cpp)
+add_library(ringguard::sim ALIAS ringguard_sim)
+target_include_directories(ringguard_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim)
+target_link_libraries(ringguard_sim PUBLIC ringguard::offline ringguard::rt ringguard::bus
+                                           ringguard::models)
+ringguard_warnings(ringguard_sim)
+
 # The engineer's CLI: subcommands over models/ and offline/.
 add_executable(ringguard
   ringguard/main.cpp
@@ -25,11 +34,12 @@ add_executable(ringguard
   ringguard/cmd_validate.cpp
   ringguard/cmd_replay.cpp
   ringguard/cmd_monitor.cpp
+  ringguard/cmd_sim.cpp
   ringguard/options.cpp
 )
 target_include_directories(ringguard PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated
                                              ${CMAKE_CURRENT_SOURCE_DIR}/ringguard)
-target_link_libraries(ringguard PRIVATE ringguard::offline ringguard::rt ringguard::config ringguard::models ringguard::bus_dds CLI11::CLI11
+target_link_libraries(ringguard PRIVATE ringguard::sim ringguard::offline ringguard::rt ringguard::config ringguard::models ringguard::bus_dds CLI11::CLI11
                                         tomlplusplus::tomlplusplus)
 target_compile_definitions(ringguard PRIVATE
   RINGGUARD_PLOT_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/plot/ringguard_plot.py"

@@ -42,6 +42,16 @@ add_test(NAME cli.daemon
   COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon.py $<TARGET_FILE:ringguardd>
           $<TARGET_FILE:ringguard> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.daemon PROPERTIES LABELS integration TIMEOUT 300)
+# The session report of a daemon record (tools/plot/session_report.py), on synthetic records.
+add_test(NAME cli.session_report
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_session_report.py
+          ${PROJECT_SOURCE_DIR}/tools/plot/session_report.py)
+set_tests_properties(cli.session_report PROPERTIES LABELS integration TIMEOUT 120)
+# The test-cell simulator's scenarios through the loop, and its candump output (issue 9).
+add_test(NAME cli.sim_scenarios
+  COMMAND ${RG_PY} ${CMAKE_CURRENT_SOURCE_DIR}/test_sim_scenarios.py $<TARGET_FILE:ringguard>
+          ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sim_scenarios)
+set_tests_properties(cli.sim_scenarios PROPERTIES LABELS integration TIMEOUT 600)
 # The daemon over DDS on loopback (issues 8/9): a test-cell participant in the test process.
 ringguard_test(NAME test_daemon_dds LABELS integration ONE_PROCESS
   SOURCES test_daemon_dds.cpp

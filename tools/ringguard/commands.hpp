@@ -18,5 +18,6 @@ void add_inspect(CLI::App& app, int& exit_code);
 void add_validate(CLI::App& app, int& exit_code);
 void add_replay(CLI::App& app, int& exit_code);
 void add_monitor(CLI::App& app, int& exit_code);
+void add_sim(CLI::App& app, int& exit_code);
 
 }  // namespace ringguard::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   ringguard::cli::add_inspect(app, exit_code);
   ringguard::cli::add_replay(app, exit_code);
   ringguard::cli::add_monitor(app, exit_code);
+  ringguard::cli::add_sim(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
