@@ -285,7 +285,9 @@ int run_daemon(const DaemonOptions& o) {
 
   Shared shared;
   std::thread out_thread([&] {
-    const auto period = std::chrono::milliseconds(10);
+    // 1 ms: a guard change reaches the buses within a millisecond of the step that made it
+    // (at 10 ms the SHUTDOWN frame waited up to 10 ms for this thread).
+    const auto period = std::chrono::milliseconds(1);
     std::int64_t last_flush = monotonic_ns(), last_save = monotonic_ns();
     rt::Telemetry t;
     rt::GuardStatus s;

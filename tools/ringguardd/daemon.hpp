@@ -5,7 +5,7 @@
 //            notifications (READY, WATCHDOG only while the loop makes progress, STATUS,
 //            STOPPING), the run duration
 //   rt       prepare_rt_thread(cfg.loop), then Loop::run until stopped
-//   output   drains the loop's queues every 10 ms into the session record, saves the wear
+//   output   drains the loop's queues every 1 ms into the session record, saves the wear
 //            state every state_interval_s from the loop's wear snapshots, flushes the record
 //            every second
 //   input    ONE input source (one writer per mailbox channel): a session log played at its

@@ -25,6 +25,7 @@ SessionRecord::SessionRecord(const std::string& folder, std::int64_t origin_ns)
       return nullptr;
     }
     std::fputs(header.c_str(), f);
+    std::fflush(f);  // a kill -9 before the first flush still leaves a readable header
     return f;
   };
   in_ = open("inputs.log", rt::session_log_header() +
