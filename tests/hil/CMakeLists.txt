@@ -23,3 +23,12 @@ add_test(NAME hil.daemon_can
 # degrades past what a test cell would ever do (measured: heartbeat 0.34 s, 45 % of the
 # capture lost with three VMs on two cores).
 set_tests_properties(hil.daemon_can PROPERTIES LABELS hil TIMEOUT 600 RUN_SERIAL TRUE)
+# The simulator's scenarios on real SocketCAN (issue 9): warm-up, starvation, hot spot, sensor
+# and bus faults, each into a fresh ringguardd --can vcan0 in one VM (~2 min), checked from
+# candump's capture and the daemon's record; prints the input-frame -> guard-frame latency.
+add_test(NAME hil.daemon_scenarios
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_daemon_scenarios.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/run-in-vm $<TARGET_FILE:ringguardd> $<TARGET_FILE:ringguard>
+          $<TARGET_FILE:ringguard_can_tool> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/daemon_scenarios)
+set_tests_properties(hil.daemon_scenarios PROPERTIES LABELS hil TIMEOUT 900 RUN_SERIAL TRUE)

@@ -31,21 +31,9 @@ import canmatrix.formats
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hil_common  # noqa: E402
 
-LINE = re.compile(r"^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]{3})#([0-9A-F]*)$")
 GUARD, HEARTBEAT, FILM = 0x0A0, 0x0A1, 0x180
-RINGGUARD_IDS = {0x0A0, 0x0A1, 0x180, 0x181, 0x182, 0x183}
-
-
-def crc8_j1850(data):
-    crc = 0xFF
-    for byte in data:
-        crc ^= byte
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc ^ 0xFF
-
-
-assert crc8_j1850(b"123456789") == 0x4B
+RINGGUARD_IDS = hil_common.RINGGUARD_IDS
+crc8_j1850 = hil_common.crc8_j1850
 
 
 def vm_config(src, dst):
@@ -103,32 +91,13 @@ def main():
              if os.path.exists(os.path.join(work, "daemon.err")) else ""))
 
     db = list(canmatrix.formats.loadp(os.path.join(src, "bus/dbc/ringguard.dbc")).values())[0]
-    frames = []
-    bad_lines = []
-    for n, line in enumerate(open(capture) if os.path.exists(capture) else [], 1):
-        m = LINE.match(line.rstrip("\n"))
-        if m is None:
-            bad_lines.append((n, line))
-        else:
-            frames.append((int(m.group(1)) + int(m.group(2)) * 1e-6, int(m.group(4), 16),
-                           bytes.fromhex(m.group(5))))
+    frames, bad_lines = hil_common.read_capture(capture)
     C.check(frames and not bad_lines, "%d capture lines, all classic candump -L lines" % len(frames),
             repr(bad_lines[:3]))
     ours = [f for f in frames if f[1] in RINGGUARD_IDS]
     C.check(len(ours) > 100, "the capture holds %d ringguard frames" % len(ours))
-    bad_crc = [f for f in ours if len(f[2]) != 8 or
-               crc8_j1850(bytes([f[1] & 0xFF, f[1] >> 8]) + f[2][:7]) != f[2][7]]
-    C.check(not bad_crc, "every ringguard frame's CRC-8 J1850 is right (%d bad)" % len(bad_crc))
-    decoded = {}
-    undecodable = 0
-    for t, fid, data in ours:
-        fr = db.frame_by_id(canmatrix.ArbitrationId(fid))
-        try:
-            sig = {k: float(v.phys_value) for k, v in fr.decode(data).items()}
-        except Exception:  # noqa: BLE001 - any failure is a finding
-            undecodable += 1
-            continue
-        decoded.setdefault(fid, []).append((t, sig))
+    decoded, undecodable, bad_crc = hil_common.decode_ringguard(db, ours)
+    C.check(not bad_crc, "every ringguard frame's CRC-8 J1850 is right (%d bad)" % bad_crc)
     C.check(undecodable == 0, "canmatrix decodes every ringguard frame (%d failed)" % undecodable)
     for fid, name, ctr in ((GUARD, "RG_GuardState", "GS_Counter"),
                            (HEARTBEAT, "RG_Heartbeat", "HB_Counter")):
