@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -15,6 +16,8 @@ constexpr double kAttachedLimit = 1.0 - 1e-3;  // x₁/b beyond which no film is
 constexpr double kStarvedLimit = 1e-3;         // x₁/b above which the section is starved
 constexpr double kPinnedStiffness = 1e6;       // × F_R/h: a node held at its detachment limit
 constexpr double kBracketClosed = 1e-7;        // relative bracket width that locates a load jump
+constexpr double kFullResidual = 1e-2;  // |r|/target after which the next local evaluation is
+                                        // expected to converge: evaluated in full
 
 bool finite_positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
 
@@ -170,6 +173,11 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   if (!model.ok()) n_ = 0;  // an invalid model: every step returns kInvalidInput
   const std::size_t n = static_cast<std::size_t>(n_);
   limit_.assign(static_cast<std::size_t>(n_), 0);
+  quick_.assign(static_cast<std::size_t>(n_), 0);
+  visc_oor_.assign(static_cast<std::size_t>(n_), 0);
+  visc_T_.assign(n, std::numeric_limits<double>::quiet_NaN());  // never equal: first lookup
+  visc_mu_.assign(n, 0.0);
+  last_full_.assign(static_cast<std::size_t>(n_), 0);
   for (auto* v :
        {&reaction_, &h_, &h_prev_, &h_older_, &h_pred_, &target_, &k_, &d_, &f_l_, &f_hyd_, &f_asp_,
         &fric_, &power_, &film_left_, &supply_, &x1_, &wear_rate_, &deposit_, &ring_wear_}) {
@@ -306,8 +314,12 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // Eq. (15) for node i: F_h(h) + F_a(h) = target, bracketed Newton in ln h. The hydrodynamic
 // branch (h > σ) is taken whenever the film just above σ carries the target — the section's
 // own choice (ring_section.hpp; cycle.hpp's σ barrier); otherwise the asperities alone carry
-// it below σ (full boundary, §3.5.1). The last evaluation (at the returned film) is left in
-// f_hyd_/f_asp_/… by the caller's final pass.
+// it below σ (full boundary, §3.5.1). The evaluation at the returned film is left in
+// last_/last_h_ for the coupling and the outputs; it carries the friction/x₁/film-left
+// quantities (last_full_) only where the solve expected to converge there — the first
+// evaluation if the node's last solve converged at once (quick_), later ones after a residual
+// below kFullResidual — otherwise the caller evaluates the section in full at the film.
+// Results do not depend on that choice: the loads are the same either way.
 double RingEstimator::solve_node(int i, double target, double h_start, bool& converged) noexcept {
   const RingTablesView& t = m_.tables_;
   const NodeConditions& c = cond_[i];
@@ -319,20 +331,27 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
   limit_[i] = 0;
   double h = std::clamp(std::isfinite(h_start) ? h_start : 2.0 * sigma, h_floor, kMaxFilm_m);
   double lo = -1.0, hi = -1.0;  // thinner film with surplus load, thicker with deficit
+  ReducedSection s_lo{};        // the evaluation at lo (a node at its limit keeps it)
+  bool s_lo_full = false, full = quick_[i] != 0;
   bool asperity_branch = false;
   for (int it = 0; it < max_it; ++it) {
-    const ReducedSection s = reduced_section(t, c, h, true);
+    const ReducedSection s = reduced_section(t, c, h, full);
     ++evaluations_;
     last_[i] = s;  // kept for the outputs when the film does not move again
     last_h_[i] = h;
+    last_full_[i] = full ? 1 : 0;
     const double r = s.load_hydro_N_per_m + s.load_asperity_N_per_m - target;
     k_[i] = -s.d_load_d_h;
     if (std::abs(r) <= tol) {
       converged = true;
+      quick_[i] = it == 0 ? 1 : 0;
       return h;
     }
+    quick_[i] = 0;
     if (r > 0.0) {
       lo = h;
+      s_lo = s;
+      s_lo_full = full;
       if (h >= kMaxFilm_m) return h;  // lift-off: carries more than F_R even at kMaxFilm_m
     } else {
       hi = h;
@@ -354,8 +373,12 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
       // the target (as the section does).
       converged = true;
       limit_[i] = 1;
+      last_[i] = s_lo;  // the attached side's evaluation, not the last (detached) one
+      last_h_[i] = lo;
+      last_full_[i] = s_lo_full ? 1 : 0;
       return lo;
     }
+    full = std::abs(r) <= kFullResidual * target;
     h = hn;
   }
   if (!asperity_branch) return h;
@@ -439,10 +462,17 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // Node conditions.
   for (int i = 0; i < n_; ++i) {
     NodeConditions& c = cond_[i];
-    const TableValue mu = sample_uniform(t.viscosity, in.film_temperature_K[i]);
-    out_of_range = out_of_range || mu.out_of_range;
+    // The viscosity table is a function of the temperature alone: looked up again only when
+    // the node's film temperature changed (the thermal model updates far less often).
+    if (in.film_temperature_K[i] != visc_T_[i]) {
+      const TableValue mu = sample_uniform(t.viscosity, in.film_temperature_K[i]);
+      visc_T_[i] = in.film_temperature_K[i];
+      visc_mu_[i] = mu.value;
+      visc_oor_[i] = mu.out_of_range ? 1 : 0;
+    }
+    out_of_range = out_of_range || visc_oor_[i] != 0;
     c.ring_velocity_m_per_s = v;
-    c.viscosity_Pa_s = mu.value;
+    c.viscosity_Pa_s = visc_mu_[i];
     c.pressure_top_Pa = gauge;
     double supply = 0.0;
     if (v < 0.0) {  // upstroke: the bore film ahead of the top edge is the supply (§4.3.2)
@@ -495,6 +525,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         if (last_h_[i] != hh[i]) {
           last_[i] = reduced_section(t, cond_[i], hh[i], true);
           last_h_[i] = hh[i];
+          last_full_[i] = 1;
           ++evaluations_;
         }
         const ReducedSection& s = last_[i];
@@ -591,7 +622,9 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   const double thr = t.regime_share;
   total_power_ = 0.0;
   for (int i = 0; i < n_; ++i) {
-    ReducedSection s = last_h_[i] == h_[i] ? last_[i] : reduced_section(t, cond_[i], h_[i], true);
+    ReducedSection s = last_h_[i] == h_[i] && last_full_[i] != 0
+                           ? last_[i]
+                           : reduced_section(t, cond_[i], h_[i], true);
     if (limit_[i] != 0 && s.load_hydro_N_per_m > 0.0) {
       const double want = (set.coupled ? f_r + y_[i] : f_r) - s.load_asperity_N_per_m;
       s.load_hydro_N_per_m = std::clamp(want, 0.0, s.load_hydro_N_per_m);
@@ -620,17 +653,21 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     }
     // Archard, eq. (1), on the asperity load: bore volume per unit circumference spread over
     // the cells under the face [z, z + b]; ring face depth = volume / b.
-    wear_rate_[i] = archard_volume_rate_m2_per_s(geo.bore_wear, s.load_asperity_N_per_m, u);
-    const double vol = wear_rate_[i] * dt;
-    const int k_lo = std::max(0, static_cast<int>((z - z_top) / dz_) - 1);
-    const int k_hi = std::min(m_cells_ - 1, static_cast<int>((z + b - z_top) / dz_) + 1);
-    for (int k = k_lo; k <= k_hi; ++k) {
-      const double c0 = z_top + k * dz_;
-      const double overlap = std::max(0.0, std::min(c0 + dz_, z + b) - std::max(c0, z));
-      bore_wear_[static_cast<std::size_t>(i) * m_cells_ + k] += vol / b * overlap / dz_;
+    // No asperity load: no wear (eq. 1 gives exactly 0; the bookings are skipped).
+    wear_rate_[i] = 0.0;
+    if (s.load_asperity_N_per_m != 0.0) {
+      wear_rate_[i] = archard_volume_rate_m2_per_s(geo.bore_wear, s.load_asperity_N_per_m, u);
+      const double vol = wear_rate_[i] * dt;
+      const int k_lo = std::max(0, static_cast<int>((z - z_top) / dz_) - 1);
+      const int k_hi = std::min(m_cells_ - 1, static_cast<int>((z + b - z_top) / dz_) + 1);
+      for (int k = k_lo; k <= k_hi; ++k) {
+        const double c0 = z_top + k * dz_;
+        const double overlap = std::max(0.0, std::min(c0 + dz_, z + b) - std::max(c0, z));
+        bore_wear_[static_cast<std::size_t>(i) * m_cells_ + k] += vol / b * overlap / dz_;
+      }
+      ring_wear_[i] +=
+          archard_volume_rate_m2_per_s(geo.ring_wear, s.load_asperity_N_per_m, u) * dt / b;
     }
-    ring_wear_[i] +=
-        archard_volume_rate_m2_per_s(geo.ring_wear, s.load_asperity_N_per_m, u) * dt / b;
     deposit_[i] = v > 0.0 ? film_left_[i] : 0.0;  // left only behind a descending ring
   }
   for (int i = 0; i < n_; ++i) {

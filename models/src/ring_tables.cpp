@@ -48,16 +48,14 @@ inline Cell locate(const AxisView& a, double x) noexcept {
     const double inv = (n - 1) / (v[n - 1] - v[0]);
     i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
   } else {
-    int lo = 0, hi = n - 1;  // v[lo] ≤ x < v[hi]
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) >> 1;
-      if (v[mid] <= x) {
-        lo = mid;
-      } else {
-        hi = mid;
-      }
+    // The last node ≤ x (v[0] < x < v[n−1] here): a branch-free bisection (conditional moves;
+    // the cell of a Newton iterate is unpredictable), the cell the halving search finds.
+    int len = n - 1;  // v[i] ≤ x < v[i + len]
+    while (len > 1) {
+      const int half = len >> 1;
+      i = v[i + half] <= x ? i + half : i;
+      len -= half;
     }
-    i = lo;
   }
   const double inv_d = 1.0 / (v[i + 1] - v[i]);
   return {i, (x - v[i]) * inv_d, inv_d};
@@ -161,9 +159,13 @@ inline FaceCorners face_corners(const FaceTableView& t, const Cell& cx, const Ce
 // Multilinear interpolation of the 16 corners as a tree of linear interpolations, the last
 // axis (Ŝ) first: each level halves the corners and carries the partial derivatives of the
 // load along the axes already reduced. Identical to Σ_corners Π w · f up to rounding
-// (≈ 20 operations per quantity instead of 16 products of four weights).
+// (≈ 20 operations per quantity instead of 16 products of four weights). kQ: the leading
+// quantities interpolated (1: f_load only, the load balance's need; the others stay 0) — the
+// f_load arithmetic is the same for every kQ, so a load-only sample equals the full one.
+template <int kQ>
 FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const Cell& cg,
                    const Cell& cs) noexcept {
+  static_assert(kQ >= 1 && kQ <= kFaceQuantities);
   const FaceCorners k = face_corners(t, cx, cr, cg, cs);
   const float* v = t.values.data();
   constexpr int kq = kFaceQuantities;
@@ -177,7 +179,7 @@ FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const
         const float* p0 = v + n0 * kq;
         const float* p1 = v + (n0 + k.os) * kq;
         const int j = (a * 2 + b) * 2 + c;
-        for (int q = 0; q < kq; ++q) {
+        for (int q = 0; q < kQ; ++q) {
           const double f0 = p0[q];
           q8[j][q] = f0 + cs.w * (static_cast<double>(p1[q]) - f0);
         }
@@ -190,7 +192,7 @@ FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const
   for (std::size_t j = 0; j < 4; ++j) {
     const double* lo = q8[2 * j];
     const double* hi = q8[2 * j + 1];
-    for (int q = 0; q < kq; ++q) q4[j][q] = lo[q] + cg.w * (hi[q] - lo[q]);
+    for (int q = 0; q < kQ; ++q) q4[j][q] = lo[q] + cg.w * (hi[q] - lo[q]);
     ds4[j] = ds8[2 * j] + cg.w * (ds8[2 * j + 1] - ds8[2 * j]);
     dg4[j] = hi[0] - lo[0];
   }
@@ -199,14 +201,14 @@ FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const
   for (std::size_t j = 0; j < 2; ++j) {
     const double* lo = q4[2 * j];
     const double* hi = q4[2 * j + 1];
-    for (int q = 0; q < kq; ++q) q2[j][q] = lo[q] + cr.w * (hi[q] - lo[q]);
+    for (int q = 0; q < kQ; ++q) q2[j][q] = lo[q] + cr.w * (hi[q] - lo[q]);
     ds2[j] = ds4[2 * j] + cr.w * (ds4[2 * j + 1] - ds4[2 * j]);
     dg2[j] = dg4[2 * j] + cr.w * (dg4[2 * j + 1] - dg4[2 * j]);
     dr2[j] = hi[0] - lo[0];
   }
   // Level X.
   FaceSample out;
-  for (int q = 0; q < kq; ++q) out.q[q] = q2[0][q] + cx.w * (q2[1][q] - q2[0][q]);
+  for (int q = 0; q < kQ; ++q) out.q[q] = q2[0][q] + cx.w * (q2[1][q] - q2[0][q]);
   out.d_load_dS = (ds2[0] + cx.w * (ds2[1] - ds2[0])) * cs.dw;
   out.d_load_dG = (dg2[0] + cx.w * (dg2[1] - dg2[0])) * cg.dw;
   out.d_load_deta = (dr2[0] + cx.w * (dr2[1] - dr2[0])) * cr.dw;
@@ -252,8 +254,8 @@ ColumnSample column_at(const FaceTableView& t, const double* v, const Cell& cx, 
 
 FaceSample sample_face(const FaceTableView& t, double X, double eta, double G,
                        double S_hat) noexcept {
-  FaceSample out = face_at(t, locate(t.film, X), locate(t.supply, eta), locate(t.gas, G),
-                           locate(t.squeeze, S_hat));
+  FaceSample out = face_at<kFaceQuantities>(t, locate(t.film, X), locate(t.supply, eta),
+                                            locate(t.gas, G), locate(t.squeeze, S_hat));
   out.out_of_range = !(X >= t.film.nodes.front() && X <= t.film.nodes.back());
   return out;
 }
@@ -409,7 +411,9 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
       }
     }
   }
-  const FaceSample fs = face_at(face, cx, locate(face.supply, eta), cg, cs_cell);
+  const Cell cr = locate(face.supply, eta);
+  const FaceSample fs = full ? face_at<kFaceQuantities>(face, cx, cr, cg, cs_cell)
+                             : face_at<1>(face, cx, cr, cg, cs_cell);
   out.out_of_range = !(X >= face.film.nodes.front() && X <= face.film.nodes.back());
   const double f = fs.q[kLoad];
   out.load_hydro_N_per_m = n_src * f;

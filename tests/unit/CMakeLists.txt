@@ -17,6 +17,9 @@ ringguard_test(NAME test_rt LABELS unit
 ringguard_test(NAME test_guard LABELS unit
   SOURCES test_guard.cpp
   LIBS ringguard::rt)
+ringguard_test(NAME test_ring_estimator_speedpath ONE_PROCESS LABELS unit
+  SOURCES test_ring_estimator_speedpath.cpp
+  LIBS ringguard::offline)
 ringguard_test(NAME test_cycle_envelope LABELS unit
   SOURCES test_cycle_envelope.cpp
   LIBS ringguard::rt)

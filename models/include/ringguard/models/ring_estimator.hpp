@@ -28,7 +28,9 @@
 //     film stiffness, and a backtracking line search on max|G_i|/F_R. Cost per coupled
 //     iteration: N section evaluations and one S·x per trial, per CG iteration one S·x and
 //     two V products (N² each). Nodes at a detachment limit are held there (any load in
-//     the jump is an equilibrium, as in the section);
+//     the jump is an equilibrium, as in the section). Local evaluations that are not
+//     expected to be the last carry only the loads (reduced_section `full` = false: f_load
+//     alone from the face table); the outputs take the full section at the films;
 //  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.
@@ -242,8 +244,12 @@ class RingEstimator {
   // Outputs.
   std::vector<double> f_hyd_, f_asp_, fric_, power_, film_left_, supply_, x1_, wear_rate_;
   std::vector<Regime> regime_;
-  std::vector<std::uint8_t> limit_;  // node at its detachment limit (solve_node)
-  std::vector<double> deposit_;      // film to deposit at the next move (downstroke only)
+  std::vector<std::uint8_t> limit_;       // node at its detachment limit (solve_node)
+  std::vector<std::uint8_t> quick_;       // the node's last local solve converged at once
+  std::vector<std::uint8_t> last_full_;   // last_ holds the full section (not the loads only)
+  std::vector<double> visc_T_, visc_mu_;  // viscosity lookup per node: temperature → μ …
+  std::vector<std::uint8_t> visc_oor_;    // … and its out-of-range flag
+  std::vector<double> deposit_;           // film to deposit at the next move (downstroke only)
   // Bore film cells (lazy evaporation) and wear.
   std::vector<double> cell_film_, cell_time_, cell_rate_, bore_wear_, ring_wear_;
   int rate_row_{0};

@@ -223,7 +223,8 @@ struct ReducedSection {
 };
 
 /// Reduced section at film h (m) for node conditions c. `full` = false computes only the
-/// loads and their derivative (the Newton iterations' need). No allocation.
+/// loads and their derivative (the Newton iterations' need; the same values as `full`, with
+/// only f_load interpolated from the face table). No allocation.
 [[nodiscard]] ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
                                              double h_m, bool full = true) noexcept;
 
