@@ -33,7 +33,6 @@ import hil_common  # noqa: E402
 
 GUARD, HEARTBEAT, FILM = 0x0A0, 0x0A1, 0x180
 RINGGUARD_IDS = hil_common.RINGGUARD_IDS
-crc8_j1850 = hil_common.crc8_j1850
 
 
 def vm_config(src, dst):

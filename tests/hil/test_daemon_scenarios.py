@@ -64,20 +64,6 @@ SCENARIOS = [  # name, extra sim options
 ]
 
 
-LEVELS = ("OK", "WARN", "ALARM", "SHUTDOWN")
-
-
-def highest(events, after=1.0):
-    """{quantity: the highest level it was raised to after `after` s}."""
-    out = {}
-    for e in events:
-        if float(e["time_s"]) > after and e["to"] in LEVELS:
-            q = e["quantity"]
-            if LEVELS.index(e["to"]) > LEVELS.index(out.get(q, "OK")):
-                out[q] = e["to"]
-    return out
-
-
 def decisive(events, level, quantity, after):
     """Time of the first raise to `level` (of `quantity`, or of any) after `after` s."""
     for e in events:

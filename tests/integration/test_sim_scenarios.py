@@ -44,6 +44,9 @@ import sys
 import canmatrix
 import canmatrix.formats
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "hil"))
+import hil_common  # noqa: E402
+
 FAILS = []
 
 
@@ -53,16 +56,7 @@ def check(ok, what, detail=""):
         FAILS.append(what)
 
 
-def crc8_j1850(data):
-    crc = 0xFF
-    for byte in data:
-        crc ^= byte
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x1D) & 0xFF if crc & 0x80 else (crc << 1) & 0xFF
-    return crc ^ 0xFF
-
-
-assert crc8_j1850(b"123456789") == 0x4B
+crc8_j1850 = hil_common.crc8_j1850  # bitwise CRC-8 SAE J1850, independent of bus/e2e
 STEP = 1e-4
 LEVEL = {"OK": 0, "WARN": 1, "ALARM": 2, "SHUTDOWN": 3}
 
@@ -250,17 +244,16 @@ def main():
         check(r.returncode == 0, "%s: candump written" % name, r.stderr)
         s = json.load(open(summ))
         frames, bad_crc, undecodable = [], 0, 0
-        for line in open(can):
-            m = re.match(r"^\((\d+\.\d+)\) (\S+) ([0-9A-F]{3})#([0-9A-F]{16})$", line.strip())
-            fid, data = int(m.group(3), 16), bytes.fromhex(m.group(4))
-            if crc8_j1850(bytes([fid & 0xFF, fid >> 8]) + data[:7]) != data[7]:
+        captured, bad_lines = hil_common.read_capture(can)
+        for _, fid, data in captured:
+            if len(data) != 8 or crc8_j1850(bytes([fid & 0xFF, fid >> 8]) + data[:7]) != data[7]:
                 bad_crc += 1
             try:
                 db.frame_by_id(canmatrix.ArbitrationId(fid)).decode(data)
             except Exception:  # noqa: BLE001 - any failure is a finding
                 undecodable += 1
             frames.append((fid, data[0] & 0x0F, data))
-        check(frames and bad_crc == 0 and undecodable == 0,
+        check(frames and not bad_lines and bad_crc == 0 and undecodable == 0,
               "%s: %d frames, every CRC right and every frame decoded by canmatrix" %
               (name, len(frames)))
         gaps = repeats = 0

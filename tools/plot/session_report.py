@@ -881,6 +881,14 @@ def plain_log_labels(ax):
         ax.yaxis.set_minor_formatter(fmt)
 
 
+def finish_time_axes(axes, s):
+    """Grid, legend and the shared time axis on every panel; the time label on the last."""
+    for ax in axes:
+        ax.grid(color="0.9", lw=0.6)
+        legend(ax)
+        set_time_axis(ax, s, label=ax is axes[-1])
+
+
 def legend(ax, **kw):
     h, lab = ax.get_legend_handles_labels()
     if h:
@@ -1023,10 +1031,7 @@ def fig_film_and_contact(s, plt, outdir, fmt, dpi):
         if not s.thresholds("film_ratio") and s.config is None:
             ax1.text(0.99, 0.03, "guard thresholds not shown: configuration not available",
                      transform=ax1.transAxes, ha="right", fontsize=7.5, color="0.4")
-    for ax in axes:
-        ax.grid(color="0.9", lw=0.6)
-        legend(ax)
-        set_time_axis(ax, s, label=ax is ax3)
+    finish_time_axes(axes, s)
     return save(fig, plt, outdir, "film_and_contact", fmt, dpi), desc
 
 
@@ -1062,10 +1067,7 @@ def fig_sapphire(s, plt, outdir, fmt, dpi):
         j, tmax = finite_extreme(tel["time_s"], tel["surface_temperature_max_K"], "max")
         jr, rmax = finite_extreme(tel["time_s"], tel["risk_index"], "max")
         desc = (f"surface max {fnum(tmax, '%.2f')} K, risk index max {fnum(rmax)}")
-    for ax in axes:
-        ax.grid(color="0.9", lw=0.6)
-        legend(ax)
-        set_time_axis(ax, s, label=ax is axes[-1])
+    finish_time_axes(axes, s)
     return save(fig, plt, outdir, "sapphire", fmt, dpi), desc
 
 
@@ -1130,10 +1132,7 @@ def fig_wear(s, plt, outdir, fmt, dpi):
         _, wmax = finite_extreme(tel["time_s"], tel["wear_rate_max_m_per_s"], "max")
         _, bmax = finite_extreme(tel["time_s"], tel["bore_wear_max_m"], "max")
         desc = f"wear rate max {fnum(wmax)} m/s, bore wear max {fnum(bmax)} m"
-    for ax in axes:
-        ax.grid(color="0.9", lw=0.6)
-        legend(ax)
-        set_time_axis(ax, s, label=ax is ax2)
+    finish_time_axes(axes, s)
     return save(fig, plt, outdir, "wear", fmt, dpi), desc
 
 
@@ -1188,10 +1187,7 @@ def fig_loop_health(s, plt, outdir, fmt, dpi):
         desc = (f"{len(hl)} health records; last latency p99 {us(s.last_health('latency_p99_s'))}"
                 f", max {us(lat)}; overruns {s.last_health('overruns')}"
                 + (f"; step period {period * 1e6:g} µs" if period else ""))
-    for ax in axes:
-        ax.grid(color="0.9", lw=0.6)
-        legend(ax)
-        set_time_axis(ax, s, label=ax is axes[-1])
+    finish_time_axes(axes, s)
     return save(fig, plt, outdir, "loop_health", fmt, dpi), desc
 
 
@@ -1246,10 +1242,7 @@ def fig_inputs(s, plt, outdir, fmt, dpi):
         axes[0].set_title("other channels in the log (not drawn): crank %d, pressure %d, IR %d "
                           "samples" % (c["crank"], c["pressure"], c["ir"]), fontsize=8.5,
                           loc="right", color="0.3")
-    for ax in axes:
-        ax.grid(color="0.9", lw=0.6)
-        legend(ax)
-        set_time_axis(ax, s, label=ax is axes[-1])
+    finish_time_axes(axes, s)
     return save(fig, plt, outdir, "inputs", fmt, dpi), desc
 
 

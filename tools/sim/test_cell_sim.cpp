@@ -77,21 +77,18 @@ struct SpeedProfile {
     }
     return n.back();
   }
-  // ∫₀ˢ 6 n dt (deg): trapezoids, exact for the piecewise-linear n.
+  // ∫₀ˢ 6 n dt (deg): trapezoids between the knots, exact for the piecewise-linear n.
   [[nodiscard]] double angle(double s) const {
     double a = 0.0, prev_t = 0.0, prev_n = at(0.0);
-    std::vector<double> knots;
     for (const double k : t) {
-      if (k > 0.0 && k < s) knots.push_back(k);
-    }
-    knots.push_back(s);
-    for (const double k : knots) {
+      if (k <= 0.0) continue;
+      if (k >= s) break;
       const double nk = at(k);
-      a += 6.0 * 0.5 * (prev_n + nk) * (k - prev_t);
+      a += 3.0 * (prev_n + nk) * (k - prev_t);
       prev_t = k;
       prev_n = nk;
     }
-    return a;
+    return a + 3.0 * (prev_n + at(s)) * (s - prev_t);
   }
 };
 
@@ -322,10 +319,11 @@ SimSession simulate(const models::EngineConfig& cfg_in, const SimOptions& o) {
   };
   // The encoder reads the true angle, except while its coupling slips (8 % slow).
   const double slip_from = sc == "slip" ? ev : 1e300;
+  const double slip_base_deg = sc == "slip" ? speed.angle(slip_from) : 0.0;
   const auto encoder_deg = [&](double t) {
     const double a = speed.angle(t);
     if (t <= slip_from) return a;
-    return speed.angle(slip_from) + 0.92 * (a - speed.angle(slip_from));
+    return slip_base_deg + 0.92 * (a - slip_base_deg);
   };
 
   std::mt19937_64 rng(o.seed);

@@ -14,9 +14,10 @@
 // How. kBins crank bins of kBinDeg each hold the worst value seen during the bin's latest
 // visit (a bin is restarted when the crank enters it, and bins skipped by a jump are
 // restarted too, unless the crank stepped backwards); the envelope is the worst over the bins
-// visited since the last reset. NaN (estimate not valid) resets the envelope and is returned as NaN
-// (the guard's invalid level); so is a non-finite angle. Resolution: the window is the last 720° to
-// within one bin (10°). noexcept, no allocation: kBins doubles and flags.
+// visited since the last reset (the other bins' worst is kept from the bin entry, so a step
+// within a bin costs one comparison). NaN (estimate not valid) resets the envelope and is returned
+// as NaN (the guard's invalid level); so is a non-finite angle. Resolution: the window is the last
+// 720° to within one bin (10°). noexcept, no allocation: kBins doubles and flags.
 #pragma once
 
 #include <array>
@@ -38,6 +39,7 @@ class CycleEnvelope {
   void reset() noexcept {
     visited_.fill(false);
     last_bin_ = kNone;
+    have_others_ = false;
   }
 
   /// Adds the value at crank angle `crank_deg` (0 ≤ θ < 720) and returns the envelope.
@@ -63,14 +65,17 @@ class CycleEnvelope {
       value_[bin] = value;
       visited_[bin] = true;
       last_bin_ = bin;
+      // The other bins change only here: their worst is kept until the next bin.
+      have_others_ = false;
+      for (std::size_t b = 0; b < kBins; ++b) {
+        if (b == bin || !visited_[b]) continue;
+        others_ = have_others_ ? worse(others_, value_[b]) : value_[b];
+        have_others_ = true;
+      }
     } else {
       value_[bin] = worse(value_[bin], value);
     }
-    double env = value;
-    for (std::size_t b = 0; b < kBins; ++b) {
-      if (visited_[b]) env = worse(env, value_[b]);
-    }
-    return env;
+    return have_others_ ? worse(others_, value_[bin]) : value_[bin];
   }
 
  private:
@@ -82,6 +87,8 @@ class CycleEnvelope {
   std::array<double, kBins> value_{};
   std::array<bool, kBins> visited_{};
   std::size_t last_bin_{kNone};
+  double others_{0.0};  // worst over the visited bins other than last_bin_ (have_others_)
+  bool have_others_{false};
 };
 
 }  // namespace ringguard::rt
