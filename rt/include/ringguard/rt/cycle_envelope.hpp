@@ -11,6 +11,11 @@
 // cycle has a bad stroke. (The figure of merit of a ring pack is per cycle: the cycle's
 // minimum film, dissertation §3.4–§3.6.)
 //
+// Start-up. The first cycle after a reset (the estimate's start or restart, while its film
+// history and bore state settle) is passed through as it comes, not held: a start-up
+// transient one stroke long must not outlast the on-delays (seen: the asperity share at 0.92
+// for one stroke after the start held into a SHUTDOWN). The window starts after it.
+//
 // How. kBins crank bins of kBinDeg each hold the worst value seen during the bin's latest
 // visit (a bin is restarted when the crank enters it, and bins skipped by a jump are
 // restarted too, unless the crank stepped backwards); the envelope is the worst over the bins
@@ -40,6 +45,7 @@ class CycleEnvelope {
     visited_.fill(false);
     last_bin_ = kNone;
     have_others_ = false;
+    entries_ = 0;
   }
 
   /// Adds the value at crank angle `crank_deg` (0 ≤ θ < 720) and returns the envelope.
@@ -52,6 +58,17 @@ class CycleEnvelope {
     if (a < 0.0) a += 720.0;
     std::size_t bin = static_cast<std::size_t>(a / kBinDeg);
     if (bin >= kBins) bin = kBins - 1;
+    // The first cycle after a reset (the estimate's start: its film history and bore state
+    // are still settling) is judged as it comes, and not held: a start-up transient one
+    // stroke long must not outlast the on-delays.
+    if (entries_ <= kBins) {
+      if (bin != last_bin_) ++entries_;
+      if (entries_ <= kBins) {
+        last_bin_ = bin;
+        return value;
+      }
+      last_bin_ = kNone;  // the first held bin starts the window afresh
+    }
     if (bin != last_bin_) {
       // Entering a bin restarts it; bins passed over since the last one (forward, as the
       // crank turns) are restarted with this value too.
@@ -89,6 +106,7 @@ class CycleEnvelope {
   std::size_t last_bin_{kNone};
   double others_{0.0};  // worst over the visited bins other than last_bin_ (have_others_)
   bool have_others_{false};
+  std::size_t entries_{0};  // bins entered since the reset, up to kBins + 1 (warm-up)
 };
 
 }  // namespace ringguard::rt
