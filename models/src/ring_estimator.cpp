@@ -18,6 +18,55 @@ constexpr double kPinnedStiffness = 1e6;       // × F_R/h: a node held at its d
 constexpr double kBracketClosed = 1e-7;        // relative bracket width that locates a load jump
 constexpr double kFullResidual = 1e-2;  // |r|/target after which the next local evaluation is
                                         // expected to converge: evaluated in full
+constexpr double kAcross = 1e-9;        // relative step past a located regime boundary
+constexpr double kLinearBand = 1e-3;    // relative film change closed along an evaluation's
+                                        // tangent instead of evaluated again (solve_node)
+
+// The section at film h0 + dh from its evaluation s at h0 (|dh| ≤ kLinearBand·h0): the loads
+// moved along their tangents, the rest held — first order in the film change (friction, x₁
+// and the film left change by ≲ kLinearBand relative over it).
+ReducedSection extrapolated(const ReducedSection& s, double dh) noexcept {
+  ReducedSection out = s;
+  if (dh == 0.0) return out;
+  out.load_asperity_N_per_m = std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
+  out.load_hydro_N_per_m =
+      std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0);
+  return out;
+}
+
+// Whether film h lies within the linear band of an evaluation at h0.
+bool in_linear_band(double h, double h0) noexcept {
+  return h0 > 0.0 && std::abs(h - h0) <= kLinearBand * h0;
+}
+
+// A Newton step h → hn of the load balance that would cross a supply-regime boundary of the
+// evaluation s at h (ring_tables.hpp ReducedSection: the flooded→starved kink w = 1 and the
+// detachment jump pd·w = 1, both smooth in h) stops just across the nearest one, located on
+// the boundary function's tangent: the load curve's slope on one side says nothing about the
+// other, while the boundary itself is found quadratically. Returns hn when no boundary is
+// crossed (or s is not supply-limited).
+double across_boundary(const ReducedSection& s, double h, double hn) noexcept {
+  if (!s.supply_limited) return hn;
+  const double dh = hn - h;
+  double x_best = dh;
+  auto consider = [&](double b, double db) noexcept {
+    if (!(db != 0.0) || !std::isfinite(db)) return;
+    const double x = -b / db;
+    if (x * dh > 0.0 && std::abs(x) < std::abs(x_best)) x_best = x;
+  };
+  const double w = s.supply_w, dw = s.d_supply_w_d_h;
+  consider(w - 1.0, dw);  // flooded ↔ starved
+  const double pw = s.detach_psi * w;
+  if (w > 1.0 && pw > 0.0) {  // starved or detached: the detachment boundary, as
+    // √(pd·w) = 1 — pd and w both vanish near where the flooded intake does, so pd·w is
+    // nearly quadratic there and its own tangent would converge only linearly
+    const double root = std::sqrt(pw);
+    consider(root - 1.0, (s.d_detach_psi_d_h * w + s.detach_psi * dw) / (2.0 * root));
+  }
+  if (x_best == dh) return hn;
+  const double hb = h + x_best;
+  return hb + std::copysign(kAcross * hb, dh);
+}
 
 bool finite_positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
 
@@ -173,7 +222,6 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   if (!model.ok()) n_ = 0;  // an invalid model: every step returns kInvalidInput
   const std::size_t n = static_cast<std::size_t>(n_);
   limit_.assign(static_cast<std::size_t>(n_), 0);
-  quick_.assign(static_cast<std::size_t>(n_), 0);
   visc_oor_.assign(static_cast<std::size_t>(n_), 0);
   visc_T_.assign(n, std::numeric_limits<double>::quiet_NaN());  // never equal: first lookup
   visc_mu_.assign(n, 0.0);
@@ -314,12 +362,27 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // Eq. (15) for node i: F_h(h) + F_a(h) = target, bracketed Newton in ln h. The hydrodynamic
 // branch (h > σ) is taken whenever the film just above σ carries the target — the section's
 // own choice (ring_section.hpp; cycle.hpp's σ barrier); otherwise the asperities alone carry
-// it below σ (full boundary, §3.5.1). The evaluation at the returned film is left in
-// last_/last_h_ for the coupling and the outputs; it carries the friction/x₁/film-left
-// quantities (last_full_) only where the solve expected to converge there — the first
-// evaluation if the node's last solve converged at once (quick_), later ones after a residual
-// below kFullResidual — otherwise the caller evaluates the section in full at the film.
-// Results do not depend on that choice: the loads are the same either way.
+// it below σ (full boundary, §3.5.1).
+//
+// A Newton step that would cross a supply-regime boundary of the evaluation — the
+// flooded→starved kink (w = 1/ψ = 1) or the detachment jump (ψ_det·w = 1) — stops just across
+// it, located on the boundary's own smooth function (across_boundary()). Where the flooded
+// inlet flux nearly vanishes the whole starved range lies within ~10⁻⁴ of h and F falls by
+// thousands of N/m across it: the slope on one side says nothing about the other, and the
+// geometric bisection this replaces needed ~22 evaluations to find the balance in that band
+// (measured over the benchmark's cycle; now ≤ 8). Bisection remains the fallback when a step
+// leaves the bracket.
+//
+// The last Newton step is not evaluated when it is small: a residual whose step moves the
+// film by at most kLinearBand (relative) is closed along the evaluation's tangent (the film
+// error that leaves is second order, ~kLinearBand² relative times the load curve's
+// curvature) — except on a starved film, whose friction and x₁ change steeply with h, and
+// across a regime boundary. The evaluation the film rests on stays in last_/last_h_ for the
+// coupling and the outputs, which extrapolate from it the same way (extrapolated()); it
+// carries the friction/x₁/film-left quantities (last_full_) where the solve expected to
+// converge there — the first evaluation always, later ones after a residual below
+// kFullResidual — otherwise the caller evaluates the section in full at the film. The loads
+// are the same either way.
 double RingEstimator::solve_node(int i, double target, double h_start, bool& converged) noexcept {
   const RingTablesView& t = m_.tables_;
   const NodeConditions& c = cond_[i];
@@ -332,7 +395,7 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
   double h = std::clamp(std::isfinite(h_start) ? h_start : 2.0 * sigma, h_floor, kMaxFilm_m);
   double lo = -1.0, hi = -1.0;  // thinner film with surplus load, thicker with deficit
   ReducedSection s_lo{};        // the evaluation at lo (a node at its limit keeps it)
-  bool s_lo_full = false, full = quick_[i] != 0;
+  bool s_lo_full = false, full = true;
   bool asperity_branch = false;
   for (int it = 0; it < max_it; ++it) {
     const ReducedSection s = reduced_section(t, c, h, full);
@@ -344,10 +407,8 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
     k_[i] = -s.d_load_d_h;
     if (std::abs(r) <= tol) {
       converged = true;
-      quick_[i] = it == 0 ? 1 : 0;
       return h;
     }
-    quick_[i] = 0;
     if (r > 0.0) {
       lo = h;
       s_lo = s;
@@ -360,13 +421,23 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
         break;
       }
     }
-    double step = (s.d_load_d_h < 0.0 && std::isfinite(s.d_load_d_h))
-                      ? -r / (h * s.d_load_d_h)
-                      : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
+    const bool slope = s.d_load_d_h < 0.0 && std::isfinite(s.d_load_d_h);
+    const bool bracketed = lo > 0.0 && hi > 0.0;
+    if (slope && full) {  // a small last step: closed along the tangent, not evaluated
+      const double dh = -r / s.d_load_d_h;
+      const double hn = h + dh;
+      if (std::abs(dh) <= kLinearBand * h && hn > h_floor && hn < kMaxFilm_m &&
+          (!bracketed || (hn > lo && hn < hi)) && !(s.supply_limited && s.supply_w > 1.0) &&
+          across_boundary(s, h, hn) == hn) {
+        converged = true;
+        return hn;
+      }
+    }
+    double step = slope ? -r / (h * s.d_load_d_h) : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
     step = std::clamp(step, -kMaxLogStep, kMaxLogStep);
-    double hn = std::clamp(h * std::exp(step), h_floor, kMaxFilm_m);
-    if (lo > 0.0 && hi > 0.0 && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
-    if (lo > 0.0 && hi > 0.0 && hi - lo <= kBracketClosed * hi) {
+    double hn = across_boundary(s, h, std::clamp(h * std::exp(step), h_floor, kMaxFilm_m));
+    if (bracketed && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
+    if (bracketed && hi - lo <= kBracketClosed * hi) {
       // The bracket closed on a jump of the load: the detachment limit (ring_tables.hpp,
       // ψ = ψ_det; the section's kDetachmentLimit). Every load between the two sides has
       // this film; the outputs are taken on the attached side, its pressure scaled to carry
@@ -520,15 +591,16 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     // F_L, stiffness and G at the films `hh` (into f_l_, k_, y_, r_); returns the merit.
     auto evaluate = [&](const Eigen::VectorXd& hh) noexcept {
       for (int i = 0; i < n_; ++i) {
-        // The local solve (a) ended with an evaluation at its film: reused (every node is
-        // evaluated in (a) this step, so last_h_ is this step's).
-        if (last_h_[i] != hh[i]) {
+        // The node's last evaluation (every node is evaluated in (a) this step, so it is
+        // this step's): extrapolated along its tangent within the linear band, else a new
+        // evaluation at the trial film.
+        if (!in_linear_band(hh[i], last_h_[i])) {
           last_[i] = reduced_section(t, cond_[i], hh[i], true);
           last_h_[i] = hh[i];
           last_full_[i] = 1;
           ++evaluations_;
         }
-        const ReducedSection& s = last_[i];
+        const ReducedSection s = extrapolated(last_[i], hh[i] - last_h_[i]);
         f_l_[i] = s.load_hydro_N_per_m + s.load_asperity_N_per_m;
         k_[i] = std::max(-s.d_load_d_h, kStiffnessFloor * scale / hh[i]);
         tmp_[i] = hh[i] - d_[i];
@@ -622,8 +694,8 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   const double thr = t.regime_share;
   total_power_ = 0.0;
   for (int i = 0; i < n_; ++i) {
-    ReducedSection s = last_h_[i] == h_[i] && last_full_[i] != 0
-                           ? last_[i]
+    ReducedSection s = last_full_[i] != 0 && in_linear_band(h_[i], last_h_[i])
+                           ? extrapolated(last_[i], h_[i] - last_h_[i])
                            : reduced_section(t, cond_[i], h_[i], true);
     if (limit_[i] != 0 && s.load_hydro_N_per_m > 0.0) {
       const double want = (set.coupled ? f_r + y_[i] : f_r) - s.load_asperity_N_per_m;

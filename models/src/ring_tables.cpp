@@ -328,6 +328,7 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   const TableValue asp = asperity_load(t, h_m);
   out.load_asperity_N_per_m = asp.value;
   out.d_load_d_h = asp.d_dx;
+  out.d_asperity_d_h = asp.d_dx;
   const double sigma = t.sigma_m;
   if (sigma > 0.0 && h_m <= sigma) {  // φx = 0: asperities only, no attached film
     out.x1_over_b = 1.0;
@@ -389,22 +390,30 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
                         std::isfinite(c.supplied_film_m) && n_src > 0.0;
   if (starving) {
     const ColumnSample in = column_at(face, face.flooded_inlet.data(), cx, cg, cs_cell);
+    const double share = a / n_src;
+    const double dshare = (da * n_src - a * dn) / (n_src * n_src);
+    const double k = t.curvature_per_m * c.supplied_film_m;
+    const double dfin = in.d_dX * dX + in.d_dG * dG + in.d_dS * dS;
+    const double sk = share * k;
+    if (sk > 0.0) {  // w = 1/ψ = f_in/(share·k), smooth through f_in = 0
+      out.supply_limited = true;
+      out.supply_w = in.value / sk;
+      out.d_supply_w_d_h = (dfin * sk - in.value * dshare * k) / (sk * sk);
+    }
     if (in.value > 0.0) {
-      const double share = a / n_src;
-      const double dshare = (da * n_src - a * dn) / (n_src * n_src);
-      const double k = t.curvature_per_m * c.supplied_film_m;
       const double psi = share * k / in.value;
       if (psi < 1.0) {
-        const double dfin = in.d_dX * dX + in.d_dG * dG + in.d_dS * dS;
         const double dpsi = k * (dshare * in.value - share * dfin) / (in.value * in.value);
         const ColumnSample det = column_at(face, face.detach_psi.data(), cx, cg, cs_cell);
         const double pd = std::clamp(det.value, 0.0, 1.0 - 1e-9);
+        const double dpd = det.d_dX * dX + det.d_dG * dG + det.d_dS * dS;
+        out.detach_psi = pd;
+        out.d_detach_psi_d_h = dpd;
         if (psi < pd) {  // no attached film carries the supply: asperities only
           out.detached = true;
           out.x1_over_b = 1.0;
           return out;
         }
-        const double dpd = det.d_dX * dX + det.d_dG * dG + det.d_dS * dS;
         const double span = 1.0 - pd;
         eta = (psi - pd) / span;
         deta = ((dpsi - dpd) * span + (psi - pd) * dpd) / (span * span);

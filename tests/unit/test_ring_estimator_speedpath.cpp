@@ -1,10 +1,15 @@
 // The reduced ring estimator's fast paths (issue 6, speed): the load-only section evaluation
 // (reduced_section with full = false, the local Newton iterations' evaluation) gives exactly
-// the loads of the full one, and the per-node viscosity lookup follows a film temperature that
-// changes between steps. Conditions as the benchmark's (bench_ring_estimator.cpp).
+// the loads of the full one; the supply-regime boundary functions the local solve steps onto
+// (w = 1/ψ and ψ_det) carry derivatives that agree with finite differences; a cycle needs few
+// section evaluations per node, on its starved upstrokes too; and the per-node viscosity
+// lookup follows a film temperature that changes between steps. Conditions as the
+// benchmark's (bench_ring_estimator.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "ringguard/models/cylinder_pressure.hpp"
@@ -68,6 +73,103 @@ TEST(RingEstimatorSpeedPath, LoadOnlySectionEqualsTheFullOnesLoads) {
   }
   EXPECT_GT(detached, 0);  // the sweep reaches the detachment limit …
   EXPECT_GT(attached, 0);  // … and the attached films
+}
+
+// The local solve steps onto the flooded→starved boundary w = 1 and the detachment boundary
+// ψ_det·w = 1 along their tangents (ring_estimator.cpp across_boundary): the derivatives
+// reduced_section reports must be those of the values it reports. Checked against forward
+// differences (step 10⁻⁷ h) on starved upstrokes; the tables are multilinear, so a difference
+// that straddles a cell edge differs — at most a few per cent of the points may.
+TEST(RingEstimatorSpeedPath, SupplyBoundaryDerivativesMatchFiniteDifferences) {
+  const m::RingTablesView t = rig().tables.view();
+  const double sigma = t.sigma_m;
+  int checked_w = 0, bad_w = 0, checked_pd = 0, bad_pd = 0, regions[3] = {0, 0, 0};
+  auto close = [](double a, double b) {
+    return std::abs(a - b) <= 1e-3 * std::max(std::abs(a), std::abs(b)) + 1e-300;
+  };
+  for (const double v : {-6.0, -1.5, -0.3, -0.05}) {
+    for (const double p : {0.0, 2e4, 3e5}) {
+      for (const double supply : {1e-12, 0.05e-6, 0.3e-6, 1.0e-6}) {
+        for (const double h_prev_over_sigma : {1.5, 3.0, 8.0}) {
+          m::NodeConditions c;
+          c.ring_velocity_m_per_s = v;
+          c.viscosity_Pa_s = 0.008;
+          c.pressure_top_Pa = p;
+          c.supplied_film_m = supply;
+          c.previous_h_min_m = h_prev_over_sigma * sigma;
+          c.time_step_s = 1e-4;
+          for (int k = 0; k <= 200; ++k) {
+            const double h = sigma * (1.0 + 1e-3 * std::pow(4e4, k / 200.0));
+            const double dh = 1e-7 * h;
+            const m::ReducedSection a = m::reduced_section(t, c, h, false);
+            const m::ReducedSection b = m::reduced_section(t, c, h + dh, false);
+            if (!a.supply_limited || !b.supply_limited) continue;
+            const double w = a.supply_w;
+            regions[w <= 1.0 ? 0 : (a.detached ? 2 : 1)] += 1;
+            // The regime the flags say is the one the boundary functions say.
+            ASSERT_EQ(a.detached, w > 1.0 && a.detach_psi * w > 1.0) << v << " " << h;
+            ++checked_w;
+            if (!close(a.d_supply_w_d_h, (b.supply_w - w) / dh)) ++bad_w;
+            if (w > 1.0 && b.supply_w > 1.0) {
+              ++checked_pd;
+              if (!close(a.d_detach_psi_d_h, (b.detach_psi - a.detach_psi) / dh)) ++bad_pd;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(regions[0], 0);  // the sweep reaches flooded, starved and detached films
+  EXPECT_GT(regions[1], 0);
+  EXPECT_GT(regions[2], 0);
+  ASSERT_GT(checked_w, 1000);
+  ASSERT_GT(checked_pd, 200);
+  EXPECT_LE(bad_w, checked_w / 50) << bad_w << " of " << checked_w;
+  EXPECT_LE(bad_pd, checked_pd / 50) << bad_pd << " of " << checked_pd;
+}
+
+// Section evaluations per step over the benchmark's cycle (1500 rpm, 10 kHz, the bore-state
+// supply: starved upstrokes with the flooded→starved band and the detachment limit). The
+// local solve locates those regime boundaries on their own smooth functions, so even the
+// hardest steps stay at a few evaluations per node; a bisection over the band needed ~22
+// (the count before the boundary steps). A deterministic count, not a timing.
+TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsPerNode) {
+  const Rig& r = rig();
+  const m::RingEstimatorModel model(r.tables.view(), r.data.view());
+  ASSERT_TRUE(model.ok()) << model.error();
+  m::RingEstimator est(model);
+  const int n = model.nodes();
+  const std::vector<double> film_t(static_cast<std::size_t>(n), 343.15);
+  const std::vector<double> bore_t(
+      static_cast<std::size_t>(n) * static_cast<std::size_t>(r.data.geometry.bore_axial_nodes),
+      340.0);
+  m::RingEstimatorInputs in;
+  in.time_step_s = 1e-4;
+  in.speed_rpm = 1500.0;
+  in.film_temperature_K = film_t;
+  in.bore_temperature_K = bore_t;
+  const double dtheta = 6.0 * in.speed_rpm * in.time_step_s;
+  const int steps = static_cast<int>(720.0 / dtheta + 0.5);
+  std::vector<double> per_node;
+  int starved_steps = 0;
+  for (int k = 0; k < 3 * steps; ++k) {
+    in.crank_deg = (k % steps) * dtheta;
+    in.cylinder_pressure_Pa = in.back_pressure_Pa =
+        m::modelled_cylinder_pressure_Pa(r.cfg, in.crank_deg);
+    ASSERT_NE(est.step(in), m::EstimatorStatus::kInvalidInput);
+    if (k < 2 * steps) continue;  // two cycles to reach the periodic bore film
+    per_node.push_back(static_cast<double>(est.local_evaluations()) / n);
+    if (est.x1_over_b()[0] > 1e-3) ++starved_steps;
+  }
+  ASSERT_GT(starved_steps, steps / 20);  // the cycle does starve
+  std::sort(per_node.begin(), per_node.end());
+  const double median = per_node[per_node.size() / 2];
+  const double p99 = per_node[static_cast<std::size_t>(0.99 * (per_node.size() - 1))];
+  std::printf("section evaluations per node and step: median %.2f, p99 %.2f, max %.2f\n", median,
+              p99, per_node.back());
+  EXPECT_LE(median, 1.5);
+  EXPECT_LE(p99, 9.0);
+  EXPECT_LE(per_node.back(), 12.0);
 }
 
 TEST(RingEstimatorSpeedPath, ViscosityFollowsAChangedFilmTemperature) {

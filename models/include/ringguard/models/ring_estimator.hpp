@@ -21,7 +21,13 @@
 //         G(h) = F_L(h) − F_R − S(h − d) = 0.                                  (*)
 //     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + [S(h_p − d)]_i
 //     with the ring's elastic reaction frozen at the last step's films h_p (exact for the
-//     local nonlinearity: squeeze, starvation, the σ branch, the detachment jump), then
+//     local nonlinearity: squeeze, starvation, the σ branch, the detachment jump). A Newton
+//     step that would cross a supply-regime boundary (the flooded→starved kink ψ = 1, the
+//     detachment jump ψ = ψ_det) stops just across it, the boundary located on its own smooth
+//     function (w = 1/ψ, √(ψ_det·w)) — the load curve's slope on one side says nothing about
+//     the other, and a bisection over the band where the flooded intake vanishes took ~22
+//     evaluations; a last step that moves the film by ≤ 10⁻³ (relative) is closed along the
+//     evaluation's tangent instead of evaluated (second-order film error), then
 //     (b) coupled Newton iterations on (*) with Jacobian −(K + S), K = diag(−dF_L/dh),
 //     solved by preconditioned conjugate gradients with the modal preconditioner
 //     V diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform
@@ -30,7 +36,10 @@
 //     two V products (N² each). Nodes at a detachment limit are held there (any load in
 //     the jump is an equilibrium, as in the section). Local evaluations that are not
 //     expected to be the last carry only the loads (reduced_section `full` = false: f_load
-//     alone from the face table); the outputs take the full section at the films;
+//     alone from the face table); a coupled trial film within 10⁻³ of the node's last
+//     evaluation moves that evaluation's loads along their tangents instead of evaluating
+//     again; the outputs take the full section at the films (or the last full evaluation so
+//     moved: friction, x₁ and film left held, ≲ 10⁻³ relative);
 //  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.
@@ -77,7 +86,9 @@ struct RingEstimatorGeometry {
 struct RingEstimatorSettings {
   bool coupled{true};                ///< false: each node by its own load balance (C ignored)
   double tolerance{1e-5};            ///< local load balance, relative to F_R (the film error
-                                     ///< it leaves is below tolerance/|d ln F/d ln h| ≤ 1e-5)
+                                     ///< it leaves is below tolerance/|d ln F/d ln h| ≤ 1e-5;
+                                     ///< a last Newton step of ≤ 10⁻³ h is taken unevaluated:
+                                     ///< its own film error is second order, ≲ 10⁻⁶ h)
   double coupling_tolerance{1e-4};   ///< max |G_i| of (*) relative to F_R
   int max_local_iterations{30};      ///< per node and step
   int max_coupling_iterations{3};    ///< coupled Newton iterations per step
@@ -245,7 +256,6 @@ class RingEstimator {
   std::vector<double> f_hyd_, f_asp_, fric_, power_, film_left_, supply_, x1_, wear_rate_;
   std::vector<Regime> regime_;
   std::vector<std::uint8_t> limit_;       // node at its detachment limit (solve_node)
-  std::vector<std::uint8_t> quick_;       // the node's last local solve converged at once
   std::vector<std::uint8_t> last_full_;   // last_ holds the full section (not the loads only)
   std::vector<double> visc_T_, visc_mu_;  // viscosity lookup per node: temperature → μ …
   std::vector<std::uint8_t> visc_oor_;    // … and its out-of-range flag

@@ -214,12 +214,22 @@ struct NodeConditions {
 struct ReducedSection {
   double load_hydro_N_per_m{0.0};
   double load_asperity_N_per_m{0.0};
-  double d_load_d_h{0.0};  ///< d(F_h + F_a)/dh (N/m per m), typically < 0
+  double d_load_d_h{0.0};      ///< d(F_h + F_a)/dh (N/m per m), typically < 0
+  double d_asperity_d_h{0.0};  ///< dF_a/dh (N/m per m), ≤ 0 (the part of d_load_d_h due to F_a)
   double friction_viscous_N_per_m{0.0};
   double x1_over_b{0.0};
   double film_left_m{0.0};
   bool out_of_range{false};
   bool detached{false};  ///< starved below ψ_det: no attached film (F_h = 0)
+  /// Where the film sits among the supply regimes, for a load balance that must not step
+  /// blindly across their boundaries (the load has a kink at ψ = 1 and jumps at ψ = ψ_det).
+  /// Set only where a supply limits the section (upstroke, finite h̄ > 0, a source, h > σ):
+  /// w = q_fl/(U·h̄) = 1/ψ, smooth in h through q_fl = 0 (flooded: w ≤ 1), and the
+  /// detachment boundary pd·w = 1 (detached: pd·w > 1) with pd = ψ_det; dw/dh and dpd/dh
+  /// along h. pd and its derivative are computed only where w > 1 (else 0).
+  bool supply_limited{false};
+  double supply_w{0.0}, d_supply_w_d_h{0.0};
+  double detach_psi{0.0}, d_detach_psi_d_h{0.0};
 };
 
 /// Reduced section at film h (m) for node conditions c. `full` = false computes only the
