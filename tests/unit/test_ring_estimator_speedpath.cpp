@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <vector>
 
 #include "ringguard/models/cylinder_pressure.hpp"
@@ -41,13 +42,16 @@ const Rig& rig() {
   return r;
 }
 
-TEST(RingEstimatorSpeedPath, LoadOnlySectionEqualsTheFullOnesLoads) {
-  const m::RingTablesView t = rig().tables.view();
-  const double sigma = t.sigma_m;
-  int detached = 0, attached = 0;
-  for (const double v : {-6.0, -1.5, -0.3, -0.05, 0.05, 1.5, 6.0}) {
+// Every node condition of the sweeps (velocity × cylinder gauge × supply × previous film, the
+// implicit squeeze at 10 kHz) and 201 films from just above σ to 41σ: fn(c, h); stops at the
+// first fatal failure.
+template <class Fn>
+void sweep(std::initializer_list<double> velocities, std::initializer_list<double> supplies,
+           Fn&& fn) {
+  const double sigma = rig().tables.sigma_m;
+  for (const double v : velocities) {
     for (const double p : {0.0, 2e4, 3e5}) {
-      for (const double supply : {0.05e-6, 0.3e-6, 1.0e-6}) {
+      for (const double supply : supplies) {
         for (const double h_prev_over_sigma : {1.5, 3.0, 8.0}) {
           m::NodeConditions c;
           c.ring_velocity_m_per_s = v;
@@ -57,20 +61,30 @@ TEST(RingEstimatorSpeedPath, LoadOnlySectionEqualsTheFullOnesLoads) {
           c.previous_h_min_m = h_prev_over_sigma * sigma;
           c.time_step_s = 1e-4;
           for (int k = 0; k <= 200; ++k) {
-            const double h = sigma * (1.0 + 1e-3 * std::pow(4e4, k / 200.0));
-            const m::ReducedSection full = m::reduced_section(t, c, h, true);
-            const m::ReducedSection load = m::reduced_section(t, c, h, false);
-            ASSERT_EQ(full.load_hydro_N_per_m, load.load_hydro_N_per_m) << v << " " << h;
-            ASSERT_EQ(full.load_asperity_N_per_m, load.load_asperity_N_per_m);
-            ASSERT_EQ(full.d_load_d_h, load.d_load_d_h) << v << " " << h;
-            ASSERT_EQ(full.detached, load.detached);
-            ASSERT_EQ(full.out_of_range, load.out_of_range);
-            (full.detached ? detached : attached) += 1;
+            fn(c, sigma * (1.0 + 1e-3 * std::pow(4e4, k / 200.0)));
+            if (::testing::Test::HasFatalFailure()) return;
           }
         }
       }
     }
   }
+}
+
+TEST(RingEstimatorSpeedPath, LoadOnlySectionEqualsTheFullOnesLoads) {
+  const m::RingTablesView t = rig().tables.view();
+  int detached = 0, attached = 0;
+  sweep({-6.0, -1.5, -0.3, -0.05, 0.05, 1.5, 6.0}, {0.05e-6, 0.3e-6, 1.0e-6},
+        [&](const m::NodeConditions& c, double h) {
+          const m::ReducedSection full = m::reduced_section(t, c, h, true);
+          const m::ReducedSection load = m::reduced_section(t, c, h, false);
+          ASSERT_EQ(full.load_hydro_N_per_m, load.load_hydro_N_per_m)
+              << c.ring_velocity_m_per_s << " " << h;
+          ASSERT_EQ(full.load_asperity_N_per_m, load.load_asperity_N_per_m);
+          ASSERT_EQ(full.d_load_d_h, load.d_load_d_h) << c.ring_velocity_m_per_s << " " << h;
+          ASSERT_EQ(full.detached, load.detached);
+          ASSERT_EQ(full.out_of_range, load.out_of_range);
+          (full.detached ? detached : attached) += 1;
+        });
   EXPECT_GT(detached, 0);  // the sweep reaches the detachment limit …
   EXPECT_GT(attached, 0);  // … and the attached films
 }
@@ -82,43 +96,28 @@ TEST(RingEstimatorSpeedPath, LoadOnlySectionEqualsTheFullOnesLoads) {
 // that straddles a cell edge differs — at most a few per cent of the points may.
 TEST(RingEstimatorSpeedPath, SupplyBoundaryDerivativesMatchFiniteDifferences) {
   const m::RingTablesView t = rig().tables.view();
-  const double sigma = t.sigma_m;
   int checked_w = 0, bad_w = 0, checked_pd = 0, bad_pd = 0, regions[3] = {0, 0, 0};
   auto close = [](double a, double b) {
     return std::abs(a - b) <= 1e-3 * std::max(std::abs(a), std::abs(b)) + 1e-300;
   };
-  for (const double v : {-6.0, -1.5, -0.3, -0.05}) {
-    for (const double p : {0.0, 2e4, 3e5}) {
-      for (const double supply : {1e-12, 0.05e-6, 0.3e-6, 1.0e-6}) {
-        for (const double h_prev_over_sigma : {1.5, 3.0, 8.0}) {
-          m::NodeConditions c;
-          c.ring_velocity_m_per_s = v;
-          c.viscosity_Pa_s = 0.008;
-          c.pressure_top_Pa = p;
-          c.supplied_film_m = supply;
-          c.previous_h_min_m = h_prev_over_sigma * sigma;
-          c.time_step_s = 1e-4;
-          for (int k = 0; k <= 200; ++k) {
-            const double h = sigma * (1.0 + 1e-3 * std::pow(4e4, k / 200.0));
-            const double dh = 1e-7 * h;
-            const m::ReducedSection a = m::reduced_section(t, c, h, false);
-            const m::ReducedSection b = m::reduced_section(t, c, h + dh, false);
-            if (!a.supply_limited || !b.supply_limited) continue;
-            const double w = a.supply_w;
-            regions[w <= 1.0 ? 0 : (a.detached ? 2 : 1)] += 1;
-            // The regime the flags say is the one the boundary functions say.
-            ASSERT_EQ(a.detached, w > 1.0 && a.detach_psi * w > 1.0) << v << " " << h;
-            ++checked_w;
-            if (!close(a.d_supply_w_d_h, (b.supply_w - w) / dh)) ++bad_w;
-            if (w > 1.0 && b.supply_w > 1.0) {
-              ++checked_pd;
-              if (!close(a.d_detach_psi_d_h, (b.detach_psi - a.detach_psi) / dh)) ++bad_pd;
-            }
+  sweep({-6.0, -1.5, -0.3, -0.05}, {1e-12, 0.05e-6, 0.3e-6, 1.0e-6},
+        [&](const m::NodeConditions& c, double h) {
+          const double dh = 1e-7 * h;
+          const m::ReducedSection a = m::reduced_section(t, c, h, false);
+          const m::ReducedSection b = m::reduced_section(t, c, h + dh, false);
+          if (!a.supply_limited || !b.supply_limited) return;
+          const double w = a.supply_w;
+          regions[w <= 1.0 ? 0 : (a.detached ? 2 : 1)] += 1;
+          // The regime the flags say is the one the boundary functions say.
+          ASSERT_EQ(a.detached, w > 1.0 && a.detach_psi * w > 1.0)
+              << c.ring_velocity_m_per_s << " " << h;
+          ++checked_w;
+          if (!close(a.d_supply_w_d_h, (b.supply_w - w) / dh)) ++bad_w;
+          if (w > 1.0 && b.supply_w > 1.0) {
+            ++checked_pd;
+            if (!close(a.d_detach_psi_d_h, (b.detach_psi - a.detach_psi) / dh)) ++bad_pd;
           }
-        }
-      }
-    }
-  }
+        });
   EXPECT_GT(regions[0], 0);  // the sweep reaches flooded, starved and detached films
   EXPECT_GT(regions[1], 0);
   EXPECT_GT(regions[2], 0);
