@@ -19,6 +19,7 @@ constexpr double kBracketClosed = 1e-7;        // relative bracket width that lo
 constexpr double kFullResidual = 1e-2;  // |r|/target after which the next local evaluation is
                                         // expected to converge: evaluated in full
 constexpr double kAcross = 1e-9;        // relative step past a located regime boundary
+constexpr double kOvershoot = 1.01;     // … and past the boundary tangent's estimate
 constexpr double kLinearBand = 1e-3;    // relative film change closed along an evaluation's
                                         // tangent instead of evaluated again (solve_node)
 
@@ -64,7 +65,9 @@ double across_boundary(const ReducedSection& s, double h, double hn) noexcept {
     consider(root - 1.0, (s.d_detach_psi_d_h * w + s.detach_psi * dw) / (2.0 * root));
   }
   if (x_best == dh) return hn;
-  const double hb = h + x_best;
+  // 1 % past the tangent's estimate: the estimate from a film away from the boundary falls
+  // short by its second-order error, and a landing short costs an evaluation.
+  const double hb = h + kOvershoot * x_best;
   return hb + std::copysign(kAcross * hb, dh);
 }
 
@@ -209,6 +212,9 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
   if (!error_.empty()) return;
   modes_ = ks.eigenvectors();
   mode_k_ = ks.eigenvalues().cwiseMax(0.0);
+  modes_f_ = modes_.cast<float>();
+  mode_k_f_ = mode_k_.cast<float>();
+  stiff_f_ = stiff_.cast<float>();
 }
 
 RingEstimator::RingEstimator(const RingEstimatorModel& model)
@@ -240,7 +246,8 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   cell_time_.assign(cells, 0.0);
   cell_rate_.assign(cells, 0.0);
   bore_wear_.assign(cells, 0.0);
-  for (auto* v : {&x_, &r_, &z_, &p_, &q_, &y_, &dh_, &tmp_}) v->setZero(n_);
+  for (auto* v : {&x_, &r_, &q_, &y_, &dh_, &tmp_}) v->setZero(n_);
+  for (auto* v : {&kf_, &zf_, &pf_, &qf_, &yf_, &tf_, &dhf_}) v->setZero(n_);
   z_ring_ = model.geo_.top_ring_tdc_z_m;
 }
 
@@ -626,31 +633,37 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       double k_mean = 0.0;
       for (int i = 0; i < n_; ++i) k_mean += (limit_[i] != 0 ? 0.0 : k_[i]) / n_;
       k_mean = std::max(k_mean, kStiffnessFloor * scale / x_.mean());
-      // (K + S) δ = G by preconditioned CG, M⁻¹ = V diag(1/(k̄ + s_n)) Vᵀ.
-      auto precondition = [&](const Eigen::VectorXd& src, Eigen::VectorXd& dst) noexcept {
-        q_.noalias() = m_.modes_.transpose() * src;
-        for (int j = 0; j < n_; ++j) q_[j] /= (k_mean + m_.mode_k_[j]);
-        dst.noalias() = m_.modes_ * q_;
+      // (K + S) δ = G by preconditioned CG, M⁻¹ = V diag(1/(k̄ + s_n)) Vᵀ, in single
+      // precision: the CG only chooses the direction (two iterations leave it inexact at
+      // ~10⁻² anyway), the line search below judges it on the double-precision merit, and
+      // its five N² products cost 0.53 µs each instead of 0.90 (91 nodes, this host).
+      const float k_mean_f = static_cast<float>(k_mean);
+      for (int i = 0; i < n_; ++i) kf_[i] = static_cast<float>(k_[i]);
+      auto precondition = [&](const Eigen::VectorXf& src, Eigen::VectorXf& dst) noexcept {
+        qf_.noalias() = m_.modes_f_.transpose() * src;
+        for (int j = 0; j < n_; ++j) qf_[j] /= (k_mean_f + m_.mode_k_f_[j]);
+        dst.noalias() = m_.modes_f_ * qf_;
       };
-      dh_.setZero();
-      z_ = r_;  // CG residual
-      precondition(z_, p_);
-      double rz = z_.dot(p_);
-      y_ = p_;  // search direction (y_ is recomputed by the next evaluate)
+      dhf_.setZero();
+      for (int i = 0; i < n_; ++i) zf_[i] = static_cast<float>(r_[i]);  // CG residual
+      precondition(zf_, pf_);
+      float rz = zf_.dot(pf_);
+      yf_ = pf_;  // search direction
       for (int cg = 0; cg < set.cg_iterations; ++cg) {
-        tmp_.noalias() = m_.stiff_ * y_;
-        for (int i = 0; i < n_; ++i) tmp_[i] += k_[i] * y_[i];
-        const double pap = y_.dot(tmp_);
-        if (!(pap > 0.0)) break;
-        const double a = rz / pap;
-        dh_ += a * y_;
+        tf_.noalias() = m_.stiff_f_ * yf_;
+        tf_ += kf_.cwiseProduct(yf_);
+        const float pap = yf_.dot(tf_);
+        if (!(pap > 0.0f) || !std::isfinite(pap)) break;
+        const float a = rz / pap;
+        dhf_ += a * yf_;
         if (cg + 1 == set.cg_iterations) break;
-        z_ -= a * tmp_;
-        precondition(z_, p_);
-        const double rz_new = z_.dot(p_);
-        y_ = p_ + (rz_new / rz) * y_;
+        zf_ -= a * tf_;
+        precondition(zf_, pf_);
+        const float rz_new = zf_.dot(pf_);
+        yf_ = pf_ + (rz_new / rz) * yf_;
         rz = rz_new;
       }
+      for (int i = 0; i < n_; ++i) dh_[i] = static_cast<double>(dhf_[i]);
       // A film at most halves or doubles per iteration; a film above σ does not jump it
       // (at most half way there) — the local solve has chosen the branch.
       double alpha = 1.0;

@@ -44,9 +44,10 @@ inline Cell locate(const AxisView& a, double x) noexcept {
   if (!(x > v[0])) return {0, 0.0, 0.0};  // also NaN → clamped low
   if (!(x < v[n - 1])) return {n - 2, 1.0, 0.0};
   int i = 0;
-  if (a.uniform) {
+  if (a.uniform) {  // one division: the cell width is the axis's
     const double inv = (n - 1) / (v[n - 1] - v[0]);
     i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
+    return {i, (x - v[i]) * inv, inv};
   } else {
     // The last node ≤ x (v[0] < x < v[n−1] here): a branch-free bisection (conditional moves;
     // the cell of a Newton iterate is unpredictable), the cell the halving search finds.
@@ -347,10 +348,11 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   const double ah = t.curvature_per_m * h_m;
   const double inv_ah = 1.0 / ah;
   const double inv_sq = inv_ah / std::sqrt(ah);
+  const double inv_h = 1.0 / h_m;  // divisions are the evaluation's dearest operations
   const double a = mu * u * inv_ah;
-  const double da = -a / h_m;
+  const double da = -a * inv_h;
   double cs = mu * hdot * inv_sq;
-  const double dcs = -1.5 * cs / h_m + mu * dhdot * inv_sq;
+  const double dcs = -1.5 * cs * inv_h + mu * dhdot * inv_sq;
   const double g = c.pressure_top_Pa * t.width_m;
   // |c| has a kink at ḣ = 0; at N = 0 (no source at all) take the approach side, the one on
   // which a squeeze film carries load (and that the load balance moves to).
@@ -368,12 +370,14 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   const double X = sigma > 0.0 ? std::log(dist) : face.film.nodes.back();
   const double dX = sigma > 0.0 ? 1.0 / (h_m - sigma) : 0.0;
   double G = 0.0, dG = 0.0, S = -1.0, dS = 0.0;
+  const double inv_n = n_src > 0.0 ? 1.0 / n_src : 0.0;
   if (n_src > 0.0) {
-    G = g / n_src;
-    dG = -g * dn / (n_src * n_src);
+    G = g * inv_n;
+    dG = -G * dn * inv_n;
     if (rest > 0.0) {
-      S = cs / rest;
-      dS = (dcs * rest - cs * (da + sgn * dcs)) / (rest * rest);
+      const double inv_rest = 1.0 / rest;
+      S = cs * inv_rest;
+      dS = (dcs - S * (da + sgn * dcs)) * inv_rest;
     } else {
       S = 0.0;
     }
@@ -390,20 +394,23 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
                         std::isfinite(c.supplied_film_m) && n_src > 0.0;
   if (starving) {
     const ColumnSample in = column_at(face, face.flooded_inlet.data(), cx, cg, cs_cell);
-    const double share = a / n_src;
-    const double dshare = (da * n_src - a * dn) / (n_src * n_src);
+    const double share = a * inv_n;
+    const double dshare = (da - share * dn) * inv_n;
     const double k = t.curvature_per_m * c.supplied_film_m;
     const double dfin = in.d_dX * dX + in.d_dG * dG + in.d_dS * dS;
     const double sk = share * k;
+    const double dsk = dshare * k;
     if (sk > 0.0) {  // w = 1/ψ = f_in/(share·k), smooth through f_in = 0
+      const double inv_sk = 1.0 / sk;
       out.supply_limited = true;
-      out.supply_w = in.value / sk;
-      out.d_supply_w_d_h = (dfin * sk - in.value * dshare * k) / (sk * sk);
+      out.supply_w = in.value * inv_sk;
+      out.d_supply_w_d_h = (dfin - out.supply_w * dsk) * inv_sk;
     }
     if (in.value > 0.0) {
-      const double psi = share * k / in.value;
+      const double inv_in = 1.0 / in.value;
+      const double psi = sk * inv_in;
       if (psi < 1.0) {
-        const double dpsi = k * (dshare * in.value - share * dfin) / (in.value * in.value);
+        const double dpsi = (dsk - psi * dfin) * inv_in;
         const ColumnSample det = column_at(face, face.detach_psi.data(), cx, cg, cs_cell);
         const double pd = std::clamp(det.value, 0.0, 1.0 - 1e-9);
         const double dpd = det.d_dX * dX + det.d_dG * dG + det.d_dS * dS;
@@ -414,9 +421,9 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
           out.x1_over_b = 1.0;
           return out;
         }
-        const double span = 1.0 - pd;
-        eta = (psi - pd) / span;
-        deta = ((dpsi - dpd) * span + (psi - pd) * dpd) / (span * span);
+        const double inv_span = 1.0 / (1.0 - pd);
+        eta = (psi - pd) * inv_span;
+        deta = (dpsi - dpd + eta * dpd) * inv_span;
       }
     }
   }

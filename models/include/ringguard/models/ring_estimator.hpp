@@ -173,9 +173,11 @@ class RingEstimatorModel {
   RingEstimatorGeometry geo_;
   RingEstimatorSettings settings_;
   std::span<const double> dry_fit_, distortion_;
-  Eigen::MatrixXd stiff_;   // S
-  Eigen::MatrixXd modes_;   // V (columns: eigenvectors of S)
-  Eigen::VectorXd mode_k_;  // s_n ≥ 0
+  Eigen::MatrixXd stiff_;              // S
+  Eigen::MatrixXd modes_;              // V (columns: eigenvectors of S)
+  Eigen::VectorXd mode_k_;             // s_n ≥ 0
+  Eigen::MatrixXf modes_f_, stiff_f_;  // V and S in single precision (the coupled CG only)
+  Eigen::VectorXf mode_k_f_;
   std::vector<double> cos_, sin_;
   std::string error_;
 };
@@ -266,7 +268,8 @@ class RingEstimator {
   double time_s_{0.0}, z_ring_{0.0}, v_{0.0}, f_r_{0.0}, residual_{0.0}, total_power_{0.0};
   int evaluations_{0}, coupling_its_{0};
   // Coupling workspace.
-  Eigen::VectorXd x_, r_, z_, p_, q_, y_, dh_, tmp_;
+  Eigen::VectorXd x_, r_, q_, y_, dh_, tmp_;
+  Eigen::VectorXf kf_, zf_, pf_, qf_, yf_, tf_, dhf_;  // the CG's (single precision)
 };
 
 }  // namespace ringguard::models
