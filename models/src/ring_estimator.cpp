@@ -16,12 +16,14 @@ constexpr double kAttachedLimit = 1.0 - 1e-3;  // x₁/b beyond which no film is
 constexpr double kStarvedLimit = 1e-3;         // x₁/b above which the section is starved
 constexpr double kPinnedStiffness = 1e6;       // × F_R/h: a node held at its detachment limit
 constexpr double kBracketClosed = 1e-7;        // relative bracket width that locates a load jump
-constexpr double kFullResidual = 1e-2;  // |r|/target after which the next local evaluation is
-                                        // expected to converge: evaluated in full
-constexpr double kAcross = 1e-9;        // relative step past a located regime boundary
-constexpr double kOvershoot = 1.01;     // … and past the boundary tangent's estimate
-constexpr double kLinearBand = 1e-3;    // relative film change closed along an evaluation's
-                                        // tangent instead of evaluated again (solve_node)
+constexpr double kFullResidual = 1e-1;       // |r|/target after which the next local evaluation is
+                                             // expected to converge: evaluated in full
+constexpr double kAcross = 1e-9;             // relative step past a located regime boundary
+constexpr double kOvershoot = 1.01;          // … and past the boundary tangent's estimate
+constexpr double kLinearBand = 1e-3;         // relative film change closed along an evaluation's
+                                             // tangent instead of evaluated again (solve_node)
+constexpr double kLinearBandStarved = 1e-5;  // the same on a starved film, whose friction
+                                             // and x₁ change steeply with h (solve_node)
 
 // The section at film h0 + dh from its evaluation s at h0 (|dh| ≤ kLinearBand·h0): the loads
 // moved along their tangents, the rest held — first order in the film change (friction, x₁
@@ -383,8 +385,8 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // The last Newton step is not evaluated when it is small: a residual whose step moves the
 // film by at most kLinearBand (relative) is closed along the evaluation's tangent (the film
 // error that leaves is second order, ~kLinearBand² relative times the load curve's
-// curvature) — except on a starved film, whose friction and x₁ change steeply with h, and
-// across a regime boundary. The evaluation the film rests on stays in last_/last_h_ for the
+// curvature) — 10⁻⁵ on a starved film, whose friction and x₁ change steeply with h, and
+// never across a regime boundary. The evaluation the film rests on stays in last_/last_h_ for the
 // coupling and the outputs, which extrapolate from it the same way (extrapolated()); it
 // carries the friction/x₁/film-left quantities (last_full_) where the solve expected to
 // converge there — the first evaluation always, later ones after a residual below
@@ -433,9 +435,9 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
     if (slope && full) {  // a small last step: closed along the tangent, not evaluated
       const double dh = -r / s.d_load_d_h;
       const double hn = h + dh;
-      if (std::abs(dh) <= kLinearBand * h && hn > h_floor && hn < kMaxFilm_m &&
-          (!bracketed || (hn > lo && hn < hi)) && !(s.supply_limited && s.supply_w > 1.0) &&
-          across_boundary(s, h, hn) == hn) {
+      const double band = s.supply_limited && s.supply_w > 1.0 ? kLinearBandStarved : kLinearBand;
+      if (std::abs(dh) <= band * h && hn > h_floor && hn < kMaxFilm_m &&
+          (!bracketed || (hn > lo && hn < hi)) && across_boundary(s, h, hn) == hn) {
         converged = true;
         return hn;
       }

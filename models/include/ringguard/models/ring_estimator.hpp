@@ -26,10 +26,12 @@
 //     detachment jump ψ = ψ_det) stops just across it, the boundary located on its own smooth
 //     function (w = 1/ψ, √(ψ_det·w)) — the load curve's slope on one side says nothing about
 //     the other, and a bisection over the band where the flooded intake vanishes took ~22
-//     evaluations; a last step that moves the film by ≤ 10⁻³ (relative) is closed along the
-//     evaluation's tangent instead of evaluated (second-order film error), then
+//     evaluations; a last step that moves the film by ≤ 10⁻³ (relative; 10⁻⁵ on a starved
+//     film) is closed along the evaluation's tangent instead of evaluated (second-order
+//     film error), then
 //     (b) coupled Newton iterations on (*) with Jacobian −(K + S), K = diag(−dF_L/dh),
-//     solved by preconditioned conjugate gradients with the modal preconditioner
+//     solved by preconditioned conjugate gradients (single precision: the CG only chooses
+//     the direction, the merit is double) with the modal preconditioner
 //     V diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform
 //     film stiffness, and a backtracking line search on max|G_i|/F_R. Cost per coupled
 //     iteration: N section evaluations and one S·x per trial, per CG iteration one S·x and
