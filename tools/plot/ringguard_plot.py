@@ -14,11 +14,11 @@ Runs with Debian's /usr/bin/python3 (python3-h5py, python3-numpy, python3-matplo
 Agg backend. Non-finite values are masked, never plotted. Errors print one line on stderr and
 exit with status 2.
 """
-import argparse
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_cli  # noqa: E402 - the one-line error contract, same folder
 import thermal_plot  # noqa: E402 - figures of `ringguard thermal` files, same folder
 
 SCHEMA = "ringguard.cycle/1"
@@ -52,17 +52,12 @@ REQUIRED = {
 }
 
 
-class PlotError(Exception):
-    """A user-facing error: printed as one line, exit status 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2 (argparse prints usage + message)
-        self.exit(2, f"{PROG}: error: {message} (see --help)\n")
+PlotError = plot_cli.UserError  # printed as one line, exit status 2
 
 
 def parse_args(argv):
-    p = _Parser(
+    p = plot_cli.parser(
+        PROG,
         prog="ringguard_plot.py",
         description="Plot the HDF5 result of `ringguard cycle` (schema %s): "
                     "film_vs_crank, film_around_ring, regime_map, bore_wear_map and "
@@ -598,21 +593,7 @@ def run(args):
 
 
 def main(argv=None):
-    args = parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        run(args)
-    except PlotError as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 2
-    except Exception as e:  # noqa: BLE001 - the contract is one line, no traceback
-        msg = str(e).splitlines()[0] if str(e) else ""
-        print(f"{PROG}: error: {args.result}: unexpected {type(e).__name__}: {msg}",
-              file=sys.stderr)
-        return 2
-    return 0
+    return plot_cli.main(PROG, parse_args, run, argv, lambda args: args.result)
 
 
 if __name__ == "__main__":

@@ -21,12 +21,14 @@ rt/include/ringguard/rt/session_log.hpp (inputs.log), tools/ringguardd/daemon.cp
 the Agg backend. Non-finite values are masked, never plotted. Errors (bad usage, missing
 folder, a required CSV missing or malformed) print one line on stderr and exit with status 2.
 """
-import argparse
 import json
 import math
 import os
 import re
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plot_cli  # noqa: E402 - the one-line error contract, same folder
 
 PROG = "session_report"
 FIGURES = ("guard_timeline", "film_and_contact", "sapphire", "wear", "loop_health", "inputs")
@@ -78,17 +80,12 @@ MAX_EVENT_ROWS = 200        # events listed in report.md (the rest: see events.c
 MAX_INPUT_POINTS = 20000    # per channel in the inputs figure (stride-decimated)
 
 
-class ReportError(Exception):
-    """A user-facing error: printed as one line, exit status 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2 (argparse prints usage + message)
-        self.exit(2, f"{PROG}: error: {message} (see --help)\n")
+ReportError = plot_cli.UserError  # printed as one line, exit status 2
 
 
 def parse_args(argv):
-    p = _Parser(
+    p = plot_cli.parser(
+        PROG,
         prog="session_report.py",
         description="Summarise a ringguardd session record folder (ringguardd --record): "
                     "report.md plus the figures guard_timeline, film_and_contact, sapphire, "
@@ -1279,21 +1276,7 @@ def run(args):
 
 
 def main(argv=None):
-    args = parse_args(sys.argv[1:] if argv is None else argv)
-    try:
-        run(args)
-    except ReportError as e:
-        print(f"{PROG}: error: {e}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"{PROG}: interrupted", file=sys.stderr)
-        return 2
-    except Exception as e:  # noqa: BLE001 - the contract is one line, no traceback
-        msg = str(e).splitlines()[0] if str(e) else ""
-        print(f"{PROG}: error: {args.record}: unexpected {type(e).__name__}: {msg}",
-              file=sys.stderr)
-        return 2
-    return 0
+    return plot_cli.main(PROG, parse_args, run, argv, lambda args: args.record)
 
 
 if __name__ == "__main__":
