@@ -1,6 +1,7 @@
 """Shared by the hil tests: run tests/hil/run-in-vm and collect what it did."""
 import os
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -107,3 +108,39 @@ def decode_ringguard(db, frames):
             continue
         decoded.setdefault(fid, []).append((t, sig))
     return decoded, undecodable, bad_crc
+
+
+def daemon_vm_config(src, dst, edit=None):
+    """The coarse engine with a 1 ms loop and a crank-angle channel for the VM's timing.
+
+    Under TCG the frames' kernel receive times jitter by milliseconds (the sender and the
+    emulated CPU are both bursty), i.e. by tens of degrees at 1500 rpm: the tracker's jump
+    tolerance is widened to 90 deg and its slip check to 50 %; a real test cell sends with
+    microsecond timing and keeps the shipped tolerances."""
+    text = open(src).read()
+    text, n1 = re.subn(r"(?m)^step_period_s = .*$", "step_period_s = 1e-3", text)
+    text, n2 = re.subn(r"(?m)^telemetry_period_s = .*$", "telemetry_period_s = 0.01", text)
+    text, n3 = re.subn(r"(?m)^status_period_s = .*$", "status_period_s = 0.1", text)
+    text, n4 = re.subn(r"(?m)^stale_after_s = 0.002 .*$", "stale_after_s = 0.02", text)
+    text, n5 = re.subn(r"(?m)^jump_tolerance_deg = .*$", "jump_tolerance_deg = 90.0", text)
+    text, n6 = re.subn(r"(?m)^slip_tolerance = .*$", "slip_tolerance = 0.5", text)
+    # Overruns under emulation must not hold loop health at ALARM: the bus-off check needs it.
+    text, n7 = re.subn(r"(?m)^overrun_escalate_count = .*$", "overrun_escalate_count = 10000",
+                       text)
+    assert (n1, n2, n3, n4, n5, n6, n7) == (1,) * 7, (n1, n2, n3, n4, n5, n6, n7)
+    if edit is not None:
+        text = edit(text)
+    open(dst, "w").write(text)
+
+
+def daemon_vm_engine(cli, src, work, edit=None):
+    """A fresh work folder with the daemon tests' VM configuration of the coarse
+    change-indication engine (daemon_vm_config, then `edit(text)` if given) and its artefact
+    (`ringguard tables`, the coarse grid): returns (config path, artefact path)."""
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    cfg = os.path.join(work, "vm.toml")
+    daemon_vm_config(os.path.join(src, "tests/data/change_indication/engine.toml"), cfg, edit)
+    art = os.path.join(work, "engine.h5")
+    subprocess.run([cli, "tables", "-c", cfg, "-o", art, "--grid", "24,9,6,4", "-q"], check=True)
+    return cfg, art

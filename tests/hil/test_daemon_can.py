@@ -20,8 +20,6 @@ node of the engine's 31; the daemon exits 0 on SIGTERM; its session record holds
 Usage: test_daemon_can.py <run-in-vm> <ringguardd> <ringguard> <can_tool> <source dir> <work dir>
 """
 import os
-import re
-import shutil
 import subprocess
 import sys
 
@@ -35,36 +33,10 @@ GUARD, HEARTBEAT, FILM = 0x0A0, 0x0A1, 0x180
 RINGGUARD_IDS = hil_common.RINGGUARD_IDS
 
 
-def vm_config(src, dst):
-    """The coarse engine with a 1 ms loop and a crank-angle channel for the VM's timing.
-
-    Under TCG the frames' kernel receive times jitter by milliseconds (the sender and the
-    emulated CPU are both bursty), i.e. by tens of degrees at 1500 rpm: the tracker's jump
-    tolerance is widened to 90 deg and its slip check to 50 %; a real test cell sends with
-    microsecond timing and keeps the shipped tolerances."""
-    text = open(src).read()
-    text, n1 = re.subn(r"(?m)^step_period_s = .*$", "step_period_s = 1e-3", text)
-    text, n2 = re.subn(r"(?m)^telemetry_period_s = .*$", "telemetry_period_s = 0.01", text)
-    text, n3 = re.subn(r"(?m)^status_period_s = .*$", "status_period_s = 0.1", text)
-    text, n4 = re.subn(r"(?m)^stale_after_s = 0.002 .*$", "stale_after_s = 0.02", text)
-    text, n5 = re.subn(r"(?m)^jump_tolerance_deg = .*$", "jump_tolerance_deg = 90.0", text)
-    text, n6 = re.subn(r"(?m)^slip_tolerance = .*$", "slip_tolerance = 0.5", text)
-    # Overruns under emulation must not hold loop health at ALARM: the bus-off check needs it.
-    text, n7 = re.subn(r"(?m)^overrun_escalate_count = .*$", "overrun_escalate_count = 10000",
-                       text)
-    assert (n1, n2, n3, n4, n5, n6, n7) == (1,) * 7, (n1, n2, n3, n4, n5, n6, n7)
-    open(dst, "w").write(text)
-
-
 def main():
     harness, daemon, cli, tool, src, work = (os.path.abspath(a) for a in sys.argv[1:7])
     C = hil_common.Checks()
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    cfg = os.path.join(work, "vm.toml")
-    vm_config(os.path.join(src, "tests/data/change_indication/engine.toml"), cfg)
-    art = os.path.join(work, "engine.h5")
-    subprocess.run([cli, "tables", "-c", cfg, "-o", art, "--grid", "24,9,6,4", "-q"], check=True)
+    cfg, art = hil_common.daemon_vm_engine(cli, src, work)
     inputs = os.path.join(work, "inputs.log")
     subprocess.run([tool, "inputs", inputs, "4"], check=True)
     capture = os.path.join(work, "capture.log")

@@ -40,7 +40,6 @@ import csv
 import json
 import os
 import re
-import shutil
 import statistics
 import subprocess
 import sys
@@ -50,7 +49,6 @@ import canmatrix.formats
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import hil_common  # noqa: E402
-from test_daemon_can import vm_config  # noqa: E402
 
 GUARD, HEARTBEAT, COMMAND, ENGINE, TEMPS = 0x0A0, 0x0A1, 0x0A8, 0x100, 0x110
 SCENARIOS = [  # name, extra sim options
@@ -76,13 +74,7 @@ def decisive(events, level, quantity, after):
 def main():
     harness, daemon, cli, tool, src, work = (os.path.abspath(a) for a in sys.argv[1:7])
     C = hil_common.Checks()
-    shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(work)
-    cfg = os.path.join(work, "vm.toml")
-    vm_config(os.path.join(src, "tests/data/change_indication/engine.toml"), cfg)
-    text = open(cfg).read()
-    text, n = re.subn(r"(?m)^telemetry_period_s = .*$", "telemetry_period_s = 1e-3", text)
-    assert n == 1
+
     # The emulated CPU stalls for up to ~40 ms and then delivers the frames queued meanwhile
     # within microseconds (seen in the captures). The guard stamps CAN inputs with their
     # receive time, so a burst looks like a sensor that jumped (rate checks: a 0.05 K step in
@@ -91,15 +83,19 @@ def main():
     # made 0.3 s to match), the tracker (jumps up to 90° as in hil.daemon_can) averages its slip check
     # over 0.2 s, and the rate-of-change checks are off. The host's cli.sim_scenarios checks
     # the shipped tolerances on exact timing.
-    for pat, rep, count in ((r"(?m)^stale_after_s = 0.02$", "stale_after_s = 0.1", 1),
-                            (r"(?m)^stale_after_s = 0.020 (.*)$", r"stale_after_s = 0.1 \1", 1),
-                            (r"(?m)^slip_time_constant_s = .*$", "slip_time_constant_s = 0.2", 1),
-                            (r"(?m)^max_rate_(rpm|K)_per_s = .*$", r"max_rate_\1_per_s = 0.0", 4)):
-        text, n = re.subn(pat, rep, text)
-        assert n == count, (pat, n)
-    open(cfg, "w").write(text)
-    art = os.path.join(work, "engine.h5")
-    subprocess.run([cli, "tables", "-c", cfg, "-o", art, "--grid", "24,9,6,4", "-q"], check=True)
+    def vm_tolerances(text):
+        text, n = re.subn(r"(?m)^telemetry_period_s = .*$", "telemetry_period_s = 1e-3", text)
+        assert n == 1
+        for pat, rep, count in (
+                (r"(?m)^stale_after_s = 0.02$", "stale_after_s = 0.1", 1),
+                (r"(?m)^stale_after_s = 0.020 (.*)$", r"stale_after_s = 0.1 \1", 1),
+                (r"(?m)^slip_time_constant_s = .*$", "slip_time_constant_s = 0.2", 1),
+                (r"(?m)^max_rate_(rpm|K)_per_s = .*$", r"max_rate_\1_per_s = 0.0", 4)):
+            text, n = re.subn(pat, rep, text)
+            assert n == count, (pat, n)
+        return text
+
+    cfg, art = hil_common.daemon_vm_engine(cli, src, work, vm_tolerances)
     summary = {}
     for name, extra in SCENARIOS:
         # hil.daemon_can's traffic (≈ 1.1 k frames/s): no measured cylinder pressure (the
