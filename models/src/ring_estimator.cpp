@@ -175,16 +175,12 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
   dry_fit_ = data.dry_fit_clearance_m;
   distortion_ = data.distortion_m;
 
-  cos_.resize(nn);
-  sin_.resize(nn);
-  Eigen::MatrixXd basis(n, 3);
+  Eigen::MatrixXd basis(n, 3);  // the rigid modes 1, cos φ, sin φ
   for (int i = 0; i < n; ++i) {
     const double phi = kTwoPi * i / n;
-    cos_[i] = std::cos(phi);
-    sin_[i] = std::sin(phi);
     basis(i, 0) = 1.0;
-    basis(i, 1) = cos_[i];
-    basis(i, 2) = sin_[i];
+    basis(i, 1) = std::cos(phi);
+    basis(i, 2) = std::sin(phi);
   }
   Eigen::MatrixXd c(n, n);
   for (int i = 0; i < n; ++i) {
@@ -212,10 +208,8 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ks(stiff_);
   require(ks.info() == Eigen::Success, "stiffness eigen-decomposition failed");
   if (!error_.empty()) return;
-  modes_ = ks.eigenvectors();
-  mode_k_ = ks.eigenvalues().cwiseMax(0.0);
-  modes_f_ = modes_.cast<float>();
-  mode_k_f_ = mode_k_.cast<float>();
+  modes_f_ = ks.eigenvectors().cast<float>();
+  mode_k_f_ = ks.eigenvalues().cwiseMax(0.0).cast<float>();
   stiff_f_ = stiff_.cast<float>();
 }
 
@@ -678,10 +672,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
           alpha = std::min(alpha, 0.5 * (h - sigma) / -st);
         }
       }
-      if (!std::isfinite(alpha) || !dh_.allFinite()) {
-        merit = evaluate(x_);  // y_ held the CG direction: restore the state of x_
-        break;
-      }
+      if (!std::isfinite(alpha) || !dh_.allFinite()) break;  // the state is still x_'s
       bool moved = false;
       for (int ls = 0; ls < 5 && !moved; ++ls, alpha *= 0.5) {
         q_ = x_ + alpha * dh_;

@@ -175,12 +175,10 @@ class RingEstimatorModel {
   RingEstimatorGeometry geo_;
   RingEstimatorSettings settings_;
   std::span<const double> dry_fit_, distortion_;
-  Eigen::MatrixXd stiff_;              // S
-  Eigen::MatrixXd modes_;              // V (columns: eigenvectors of S)
-  Eigen::VectorXd mode_k_;             // s_n ≥ 0
-  Eigen::MatrixXf modes_f_, stiff_f_;  // V and S in single precision (the coupled CG only)
+  Eigen::MatrixXd stiff_;  // S
+  // The coupled CG's, in single precision: V (columns: eigenvectors of S), S and s_n ≥ 0.
+  Eigen::MatrixXf modes_f_, stiff_f_;
   Eigen::VectorXf mode_k_f_;
-  std::vector<double> cos_, sin_;
   std::string error_;
 };
 
