@@ -28,6 +28,7 @@ ringguard_warnings(ringguard_bench_sapphire_risk)
 # p99.9 ≤ 25 µs); the table setup runs the generator, hence ringguard::offline.
 add_executable(ringguard_bench_ring_estimator bench_ring_estimator.cpp)
 target_link_libraries(ringguard_bench_ring_estimator PRIVATE ringguard::offline benchmark::benchmark_main)
+target_include_directories(ringguard_bench_ring_estimator PRIVATE ${PROJECT_SOURCE_DIR}/tests/helpers)
 ringguard_warnings(ringguard_bench_ring_estimator)
 
 # The estimator step as the loop runs it (issue 6 "Speed"): the ring alone and with the

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "ring_test_config.hpp"
 #include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/ring_estimator.hpp"
 #include "ringguard/offline/cycle.hpp"
@@ -23,14 +24,11 @@ namespace m = ringguard::models;
 namespace o = ringguard::offline;
 
 struct Rig {
-  m::EngineConfig cfg;
+  m::EngineConfig cfg = ringguard::test::estimator_bench_config();
   m::RingTables tables;
   m::RingEstimatorData data;
   std::vector<double> film_t, bore_t;
   Rig() {
-    cfg.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
-    cfg.ring.tangential_tension_N = 10.0;
-    cfg.numerics.nodes_across = 31;  // table generation speed only; the step cost is the same
     tables = o::generate_ring_tables(cfg);
     data = o::make_ring_estimator_data(cfg);
     film_t.assign(data.geometry.nodes, 343.15);

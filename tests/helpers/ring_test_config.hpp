@@ -14,14 +14,22 @@
 
 namespace ringguard::test {
 
-/// The default engine with a bore temperature profile and a tensioned ring, on a coarse
-/// grid: nodes_around ring nodes, 31 face nodes, 2° steps, 60 bore cells, ≤ 4 cycles.
-inline models::EngineConfig coarse_ring_config(int nodes_around = 31) {
+/// The default engine (91 ring nodes, 120 bore cells) with a bore temperature profile and a
+/// tensioned ring, its tables on 31 face nodes (generation speed only: the estimator's step
+/// cost and the reduced model are the same): the estimator speed benchmark's engine.
+inline models::EngineConfig estimator_bench_config() {
   models::EngineConfig c;
   c.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
   c.ring.tangential_tension_N = 10.0;
-  c.numerics.nodes_around = nodes_around;
   c.numerics.nodes_across = 31;
+  return c;
+}
+
+/// estimator_bench_config() on a coarse grid: nodes_around ring nodes, 2° steps, 60 bore
+/// cells, ≤ 4 cycles.
+inline models::EngineConfig coarse_ring_config(int nodes_around = 31) {
+  models::EngineConfig c = estimator_bench_config();
+  c.numerics.nodes_around = nodes_around;
   c.numerics.crank_step_deg = 2.0;
   c.numerics.bore_axial_nodes = 60;
   c.numerics.max_cycles = 4;

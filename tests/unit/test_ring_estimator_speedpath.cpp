@@ -13,6 +13,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "ring_test_config.hpp"
 #include "ringguard/models/cylinder_pressure.hpp"
 #include "ringguard/models/ring_estimator.hpp"
 #include "ringguard/models/ring_tables.hpp"
@@ -25,13 +26,10 @@ namespace m = ringguard::models;
 namespace o = ringguard::offline;
 
 struct Rig {
-  m::EngineConfig cfg;
+  m::EngineConfig cfg = ringguard::test::estimator_bench_config();
   m::RingTables tables;
   m::RingEstimatorData data;
   Rig() {
-    cfg.bore.temperature_axial_K = {{0.0, 0.1}, {343.15, 333.15}};
-    cfg.ring.tangential_tension_N = 10.0;
-    cfg.numerics.nodes_across = 31;
     tables = o::generate_ring_tables(cfg);
     data = o::make_ring_estimator_data(cfg);
   }
