@@ -131,40 +131,60 @@ CylinderEstimator::CylinderEstimator(const RingEstimatorModel& ring_model,
   bore_t_.assign(nn * static_cast<std::size_t>(cells_), 0.0);
   cam_k_.assign(static_cast<std::size_t>(thermal_view.camera_count), 0.0);
   cam_valid_.assign(static_cast<std::size_t>(thermal_view.camera_count), 0);
+  node_theta_.resize(nn);
+  for (int i = 0; i < n; ++i) node_theta_[i] = theta_weights(i * dphi);
+  const RingEstimatorGeometry& geo = ring_model.geometry();
+  const double dz = (geo.bore_z_bottom_m - geo.bore_z_top_m) / cells_;
+  row_z_.resize(static_cast<std::size_t>(cells_));
+  for (int k = 0; k < cells_; ++k) row_z_[k] = z_weights(geo.bore_z_top_m + (k + 0.5) * dz);
 }
 
-double CylinderEstimator::bore_temperature_K(double theta_rad, double z_m) const noexcept {
-  const auto t_nodes = thermal_.node_temperatures_K();
+CylinderEstimator::GridWeights CylinderEstimator::theta_weights(double theta_rad) const noexcept {
   const std::span<const double> th = c_.grid_theta_rad;
   const auto na = static_cast<int>(th.size());
-  if (t_nodes.empty() || na == 0) return std::numeric_limits<double>::quiet_NaN();
+  GridWeights g;
+  if (na <= 1) return g;
   double th_w = std::fmod(theta_rad, kTwoPi);
   if (th_w < 0.0) th_w += kTwoPi;
   // Periodic in θ: between the last node and the first + 2π.
-  int a0 = na - 1, a1 = 0;
-  double wa = 0.0;
-  if (na > 1) {
-    if (th_w >= th[0] && th_w < th[na - 1]) {
-      bracket(th, th_w, a0, wa);
-      a1 = a0 + 1;
-    } else {
-      const double span = th[0] + kTwoPi - th[na - 1];
-      const double d = th_w >= th[na - 1] ? th_w - th[na - 1] : th_w + kTwoPi - th[na - 1];
-      wa = d / span;
-    }
+  if (th_w >= th[0] && th_w < th[na - 1]) {
+    bracket(th, th_w, g.lo, g.w);
+    g.hi = g.lo + 1;
   } else {
-    a0 = a1 = 0;
+    const double span = th[0] + kTwoPi - th[na - 1];
+    const double d = th_w >= th[na - 1] ? th_w - th[na - 1] : th_w + kTwoPi - th[na - 1];
+    g.lo = na - 1;
+    g.hi = 0;
+    g.w = d / span;
   }
-  int b0 = 0;
-  double wb = 0.0;
-  bracket(c_.grid_z_m, z_m, b0, wb);
-  const int b1 = c_.grid_z_m.size() > 1 ? b0 + 1 : b0;
-  auto t = [&](int a, int b) {
-    return t_nodes[static_cast<std::size_t>(c_.grid_node[static_cast<std::size_t>(b) * na + a])];
+  return g;
+}
+
+CylinderEstimator::GridWeights CylinderEstimator::z_weights(double z_m) const noexcept {
+  GridWeights g;
+  bracket(c_.grid_z_m, z_m, g.lo, g.w);
+  g.hi = c_.grid_z_m.size() > 1 ? g.lo + 1 : g.lo;
+  return g;
+}
+
+double CylinderEstimator::bore_temperature_K(const GridWeights& a,
+                                             const GridWeights& b) const noexcept {
+  const auto t_nodes = thermal_.node_temperatures_K();
+  const auto na = c_.grid_theta_rad.size();
+  auto t = [&](int ia, int ib) {
+    return t_nodes[static_cast<std::size_t>(
+        c_.grid_node[static_cast<std::size_t>(ib) * na + static_cast<std::size_t>(ia)])];
   };
-  const double lo = t(a0, b0) + wa * (t(a1, b0) - t(a0, b0));
-  const double hi = t(a0, b1) + wa * (t(a1, b1) - t(a0, b1));
-  return lo + wb * (hi - lo);
+  const double lo = t(a.lo, b.lo) + a.w * (t(a.hi, b.lo) - t(a.lo, b.lo));
+  const double hi = t(a.lo, b.hi) + a.w * (t(a.hi, b.hi) - t(a.lo, b.hi));
+  return lo + b.w * (hi - lo);
+}
+
+double CylinderEstimator::bore_temperature_K(double theta_rad, double z_m) const noexcept {
+  if (thermal_.node_temperatures_K().empty() || c_.grid_theta_rad.empty()) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return bore_temperature_K(theta_weights(theta_rad), z_weights(z_m));
 }
 
 CylinderStatus CylinderEstimator::step(const CylinderEstimatorInputs& in) noexcept {
@@ -187,20 +207,19 @@ CylinderStatus CylinderEstimator::step(const CylinderEstimatorInputs& in) noexce
       piston_motion(geo.crank, in.ring.crank_deg, rpm_to_rad_per_s(in.ring.speed_rpm));
   const double z = geo.top_ring_tdc_z_m + pm.position_m;
   const double b = geo.ring_width_m;
-  const double dphi = kTwoPi / n_;
   if (in.measured_film_temperature_K.empty()) {
-    for (int i = 0; i < n_; ++i) film_t_[i] = bore_temperature_K(i * dphi, z + 0.5 * b);
+    const GridWeights zw = z_weights(z + 0.5 * b);
+    for (int i = 0; i < n_; ++i) film_t_[i] = bore_temperature_K(node_theta_[i], zw);
   } else {
     std::copy(in.measured_film_temperature_K.begin(), in.measured_film_temperature_K.end(),
               film_t_.begin());
   }
   const int rows = std::min(ring_model_.settings().evaporation_rows_per_step, cells_);
-  const double dz = (geo.bore_z_bottom_m - geo.bore_z_top_m) / cells_;
   for (int r = 0; r < rows; ++r) {
     const int k = (ring_.next_evaporation_row() + r) % cells_;
-    const double zc = geo.bore_z_top_m + (k + 0.5) * dz;
     for (int i = 0; i < n_; ++i) {
-      bore_t_[static_cast<std::size_t>(i) * cells_ + k] = bore_temperature_K(i * dphi, zc);
+      bore_t_[static_cast<std::size_t>(i) * cells_ + k] =
+          bore_temperature_K(node_theta_[i], row_z_[static_cast<std::size_t>(k)]);
     }
   }
   if (!in.camera_K.empty()) {  // hold the newest frame for the next thermal step

@@ -135,6 +135,16 @@ class CylinderEstimator {
   [[nodiscard]] double bore_temperature_K(double theta_rad, double z_m) const noexcept;
 
  private:
+  // Linear interpolation between two grid lines: lower and upper index, weight of the upper.
+  struct GridWeights {
+    int lo{0}, hi{0};
+    double w{0.0};
+  };
+  [[nodiscard]] GridWeights theta_weights(double theta_rad) const noexcept;
+  [[nodiscard]] GridWeights z_weights(double z_m) const noexcept;
+  [[nodiscard]] double bore_temperature_K(const GridWeights& th,
+                                          const GridWeights& z) const noexcept;
+
   const RingEstimatorModel& ring_model_;
   CylinderCouplingView c_;
   std::string error_;
@@ -148,6 +158,9 @@ class CylinderEstimator {
   std::vector<double> column_sum_;       // Σ split·|P_i|·share·(columns/N) per column (W/m)
   std::vector<double> heat_, flux_;      // ∫ q dt per zone (J/m²) this interval; last mean
   std::vector<double> film_t_, bore_t_;  // ring inputs: N; N×M (rows filled on demand)
+  // The grid weights that do not move: node i's angle, bore cell row k's centre (the film's
+  // z, under the ring, is located once per step).
+  std::vector<GridWeights> node_theta_, row_z_;
   std::vector<double> cam_k_;            // the held camera frame …
   std::vector<std::uint8_t> cam_valid_;  // … and its flags
   bool cam_held_{false};
