@@ -575,8 +575,14 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
                                                2.0 * h_prev_[i])
                                   : h_prev_[i];
   }
-  // (a) local balances with the ring's elastic reaction of the last step, S(h_prev − d),
-  // frozen (0 on the first step).
+  // (a) local balances with the ring's elastic reaction of the last step frozen (0 on the first
+  // step): the load each node carried at the end of it, F_L − F_R = S(h_prev − d) + G, which is
+  // S(h_prev − d) within the coupling tolerance. Not S(h_prev − d) of the local films alone: on
+  // the ring's stiff bending modes (eigenvalues ~250× the film stiffness of a node, 91 nodes)
+  // any film error there — the CG's inexactness, the squeeze's memory of h_prev — returns as a
+  // reaction ~250× larger the next step, so every other step needed a coupled iteration (0.47
+  // per step over the benchmark's cycle); the carried load is fed back unchanged, and the
+  // coupled residual grows only with the films' drift (0.30 per step).
   for (int i = 0; i < n_; ++i) {
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
     bool conv = false;
@@ -751,7 +757,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   for (int i = 0; i < n_; ++i) {
     h_older_[i] = h_prev_[i];
     h_prev_[i] = h_[i];
-    reaction_[i] = set.coupled ? y_[i] : 0.0;  // S(h − d) at this step's films
+    reaction_[i] = set.coupled ? y_[i] + r_[i] : 0.0;  // F_L − F_R carried: see (a)
   }
   ++steps_done_;
   time_s_ += dt;

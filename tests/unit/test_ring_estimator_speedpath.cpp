@@ -130,7 +130,7 @@ TEST(RingEstimatorSpeedPath, SupplyBoundaryDerivativesMatchFiniteDifferences) {
 // local solve locates those regime boundaries on their own smooth functions, so even the
 // hardest steps stay at a few evaluations per node; a bisection over the band needed ~22
 // (the count before the boundary steps). A deterministic count, not a timing.
-TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsPerNode) {
+TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIterations) {
   const Rig& r = rig();
   const m::RingEstimatorModel model(r.tables.view(), r.data.view());
   ASSERT_TRUE(model.ok()) << model.error();
@@ -149,6 +149,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsPerNode) {
   const int steps = static_cast<int>(720.0 / dtheta + 0.5);
   std::vector<double> per_node;
   int starved_steps = 0;
+  long coupled_iterations = 0;
   for (int k = 0; k < 3 * steps; ++k) {
     in.crank_deg = (k % steps) * dtheta;
     in.cylinder_pressure_Pa = in.back_pressure_Pa =
@@ -156,6 +157,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsPerNode) {
     ASSERT_NE(est.step(in), m::EstimatorStatus::kInvalidInput);
     if (k < 2 * steps) continue;  // two cycles to reach the periodic bore film
     per_node.push_back(static_cast<double>(est.local_evaluations()) / n);
+    coupled_iterations += est.coupling_iterations();
     if (est.x1_over_b()[0] > 1e-3) ++starved_steps;
   }
   ASSERT_GT(starved_steps, steps / 20);  // the cycle does starve
@@ -167,6 +169,13 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsPerNode) {
   EXPECT_LE(median, 1.5);
   EXPECT_LE(p99, 9.0);
   EXPECT_LE(per_node.back(), 12.0);
+  // The local balances carry the load each node carried at the end of the last step; the ring's
+  // stiff bending modes then leave a coupled residual that grows only with the films' drift.
+  // With S(h − d) of the local films instead (their stiff-mode error fed back, ×~250 a step),
+  // every other step needed a coupled iteration: 0.47 per step.
+  const double its = static_cast<double>(coupled_iterations) / steps;
+  std::printf("coupled iterations per step: mean %.3f\n", its);
+  EXPECT_LE(its, 0.4);
 }
 
 TEST(RingEstimatorSpeedPath, ViscosityFollowsAChangedFilmTemperature) {

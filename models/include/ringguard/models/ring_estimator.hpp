@@ -19,9 +19,11 @@
 //     span{1, cos φ, sin φ}). Eliminating (t₀, t_x, t_y): P(h − d) = −C(F_R − F_L) and
 //     Q(F_R − F_L) = 0, i.e. with the ring's bending stiffness S = C⁺ = (C + Q)⁻¹ − Q,
 //         G(h) = F_L(h) − F_R − S(h − d) = 0.                                  (*)
-//     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + [S(h_p − d)]_i
-//     with the ring's elastic reaction frozen at the last step's films h_p (exact for the
-//     local nonlinearity: squeeze, starvation, the σ branch, the detachment jump). A Newton
+//     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + R_i with the
+//     ring's elastic reaction frozen at the load the node carried at the end of the last step,
+//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (exact for the local nonlinearity: squeeze,
+//     starvation, the σ branch, the detachment jump; why not S(h_p − d): ring_estimator.cpp,
+//     step (a)). A Newton
 //     step that would cross a supply-regime boundary (the flooded→starved kink ψ = 1, the
 //     detachment jump ψ = ψ_det) stops just across it, the boundary located on its own smooth
 //     function (w = 1/ψ, √(ψ_det·w)) — the load curve's slope on one side says nothing about
@@ -252,7 +254,7 @@ class RingEstimator {
   std::vector<NodeConditions> cond_;
   std::vector<ReducedSection> last_;                     // last evaluation per node …
   std::vector<double> last_h_;                           // … and its film
-  std::vector<double> target_, k_, d_, f_l_, reaction_;  // reaction_: S(h − d), last step
+  std::vector<double> target_, k_, d_, f_l_, reaction_;  // reaction_: F_L − F_R, last step
   int steps_done_{0};
   // Outputs.
   std::vector<double> f_hyd_, f_asp_, fric_, power_, film_left_, supply_, x1_, wear_rate_;
