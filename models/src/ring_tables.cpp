@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace ringguard::models {
@@ -157,63 +158,73 @@ inline FaceCorners face_corners(const FaceTableView& t, const Cell& cx, const Ce
   return k;
 }
 
+// The four quantities of one table node as one single-precision vector (GCC/Clang vector
+// extension: one SSE register on x86-64; element-wise +, −, × with a scalar broadcast).
+using Quad = float __attribute__((vector_size(16)));
+static_assert(kFaceQuantities == 4 && sizeof(Quad) == kFaceQuantities * sizeof(float));
+
+inline Quad load_quad(const float* p) noexcept {
+  Quad q;
+  std::memcpy(&q, p, sizeof q);
+  return q;
+}
+
 // Multilinear interpolation of the 16 corners as a tree of linear interpolations, the last
-// axis (Ŝ) first: each level halves the corners and carries the partial derivatives of the
-// load along the axes already reduced. Identical to Σ_corners Π w · f up to rounding
-// (≈ 20 operations per quantity instead of 16 products of four weights). kQ: the leading
-// quantities interpolated (1: f_load only, the load balance's need; the others stay 0) — the
-// f_load arithmetic is the same for every kQ, so a load-only sample equals the full one.
-template <int kQ>
+// axis (Ŝ) first: each level halves the corners and carries the partial derivatives along the
+// axes already reduced. Identical to Σ_corners Π w · f up to rounding. The table holds single
+// precision (6e-8 relative) and the tree runs in it, the four quantities of a node side by side
+// in one vector (15 vector interpolations for the values, the partials alongside; the double
+// tree this replaces took ~18 % of an estimator step): its rounding, a few 10⁻⁷ relative, is
+// far below the load balance's tolerance (10⁻⁵) and the interpolation error.
 FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const Cell& cg,
                    const Cell& cs) noexcept {
-  static_assert(kQ >= 1 && kQ <= kFaceQuantities);
   const FaceCorners k = face_corners(t, cx, cr, cg, cs);
   const float* v = t.values.data();
-  constexpr int kq = kFaceQuantities;
-  // Level Ŝ: 8 (X, η, G) corners.
-  double q8[8][kq], ds8[8];
+  constexpr std::size_t kq = kFaceQuantities;
+  const auto ws = static_cast<float>(cs.w), wg = static_cast<float>(cg.w);
+  const auto wr = static_cast<float>(cr.w), wx = static_cast<float>(cx.w);
+  // Level Ŝ: 8 (X, η, G) corners, and the Ŝ differences.
+  Quad q8[8], ds8[8];
   for (int a = 0; a < 2; ++a) {
     for (int b = 0; b < 2; ++b) {
       for (int c = 0; c < 2; ++c) {
         const std::size_t n0 =
             k.base + (a != 0 ? k.ox : 0) + (b != 0 ? k.or_ : 0) + (c != 0 ? k.og : 0);
-        const float* p0 = v + n0 * kq;
-        const float* p1 = v + (n0 + k.os) * kq;
+        const Quad f0 = load_quad(v + n0 * kq);
+        const Quad f1 = load_quad(v + (n0 + k.os) * kq);
         const int j = (a * 2 + b) * 2 + c;
-        for (int q = 0; q < kQ; ++q) {
-          const double f0 = p0[q];
-          q8[j][q] = f0 + cs.w * (static_cast<double>(p1[q]) - f0);
-        }
-        ds8[j] = static_cast<double>(p1[0]) - static_cast<double>(p0[0]);
+        ds8[j] = f1 - f0;
+        q8[j] = f0 + ws * ds8[j];
       }
     }
   }
   // Level G: 4 (X, η) corners.
-  double q4[4][kq], ds4[4], dg4[4];
+  Quad q4[4], ds4[4], dg4[4];
   for (std::size_t j = 0; j < 4; ++j) {
-    const double* lo = q8[2 * j];
-    const double* hi = q8[2 * j + 1];
-    for (int q = 0; q < kQ; ++q) q4[j][q] = lo[q] + cg.w * (hi[q] - lo[q]);
-    ds4[j] = ds8[2 * j] + cg.w * (ds8[2 * j + 1] - ds8[2 * j]);
-    dg4[j] = hi[0] - lo[0];
+    dg4[j] = q8[2 * j + 1] - q8[2 * j];
+    q4[j] = q8[2 * j] + wg * dg4[j];
+    ds4[j] = ds8[2 * j] + wg * (ds8[2 * j + 1] - ds8[2 * j]);
   }
   // Level η: 2 X corners.
-  double q2[2][kq], ds2[2], dg2[2], dr2[2];
+  Quad q2[2], ds2[2], dg2[2], dr2[2];
   for (std::size_t j = 0; j < 2; ++j) {
-    const double* lo = q4[2 * j];
-    const double* hi = q4[2 * j + 1];
-    for (int q = 0; q < kQ; ++q) q2[j][q] = lo[q] + cr.w * (hi[q] - lo[q]);
-    ds2[j] = ds4[2 * j] + cr.w * (ds4[2 * j + 1] - ds4[2 * j]);
-    dg2[j] = dg4[2 * j] + cr.w * (dg4[2 * j + 1] - dg4[2 * j]);
-    dr2[j] = hi[0] - lo[0];
+    dr2[j] = q4[2 * j + 1] - q4[2 * j];
+    q2[j] = q4[2 * j] + wr * dr2[j];
+    ds2[j] = ds4[2 * j] + wr * (ds4[2 * j + 1] - ds4[2 * j]);
+    dg2[j] = dg4[2 * j] + wr * (dg4[2 * j + 1] - dg4[2 * j]);
   }
   // Level X.
+  const Quad dx = q2[1] - q2[0];
+  const Quad q = q2[0] + wx * dx;
+  const Quad ds = ds2[0] + wx * (ds2[1] - ds2[0]);
+  const Quad dg = dg2[0] + wx * (dg2[1] - dg2[0]);
   FaceSample out;
-  for (int q = 0; q < kQ; ++q) out.q[q] = q2[0][q] + cx.w * (q2[1][q] - q2[0][q]);
-  out.d_load_dS = (ds2[0] + cx.w * (ds2[1] - ds2[0])) * cs.dw;
-  out.d_load_dG = (dg2[0] + cx.w * (dg2[1] - dg2[0])) * cg.dw;
-  out.d_load_deta = (dr2[0] + cx.w * (dr2[1] - dr2[0])) * cr.dw;
-  out.d_load_dX = (q2[1][0] - q2[0][0]) * cx.dw;
+  for (std::size_t i = 0; i < kq; ++i) out.q[i] = q[i];
+  out.d_load_dS = static_cast<double>(ds[kLoad]) * cs.dw;
+  out.d_load_dG = static_cast<double>(dg[kLoad]) * cg.dw;
+  out.d_load_deta =
+      static_cast<double>(dr2[0][kLoad] + wx * (dr2[1][kLoad] - dr2[0][kLoad])) * cr.dw;
+  out.d_load_dX = static_cast<double>(dx[kLoad]) * cx.dw;
   return out;
 }
 
@@ -255,8 +266,8 @@ ColumnSample column_at(const FaceTableView& t, const double* v, const Cell& cx, 
 
 FaceSample sample_face(const FaceTableView& t, double X, double eta, double G,
                        double S_hat) noexcept {
-  FaceSample out = face_at<kFaceQuantities>(t, locate(t.film, X), locate(t.supply, eta),
-                                            locate(t.gas, G), locate(t.squeeze, S_hat));
+  FaceSample out = face_at(t, locate(t.film, X), locate(t.supply, eta), locate(t.gas, G),
+                           locate(t.squeeze, S_hat));
   out.out_of_range = !(X >= t.film.nodes.front() && X <= t.film.nodes.back());
   return out;
 }
@@ -428,8 +439,7 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
     }
   }
   const Cell cr = locate(face.supply, eta);
-  const FaceSample fs = full ? face_at<kFaceQuantities>(face, cx, cr, cg, cs_cell)
-                             : face_at<1>(face, cx, cr, cg, cs_cell);
+  const FaceSample fs = face_at(face, cx, cr, cg, cs_cell);
   out.out_of_range = !(X >= face.film.nodes.front() && X <= face.film.nodes.back());
   const double f = fs.q[kLoad];
   out.load_hydro_N_per_m = n_src * f;

@@ -194,6 +194,95 @@ TEST(RingTables, MidCellLoadAgainstDirectSolves) {
   EXPECT_LE(percentile(err, 0.5), 0.02);
 }
 
+// The face interpolation against its definition, written out independently: the sum over the
+// 16 corners of the product of the four hat weights times the corner's value, in double, and
+// its partials as the same sum with one weight replaced by ±1/cell width. Random points in
+// random cells of both faces, and every 8th at a node (the table's own values; no partials).
+TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
+  const m::RingTablesView t = tables().view();
+  std::mt19937_64 rng = ringguard::test::test_rng();
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  double worst_q = 0.0, worst_d = 0.0;
+  int samples = 0;
+  for (const m::FaceTableView* f : {&t.upstroke, &t.downstroke}) {
+    const m::AxisView* ax[4] = {&f->film, &f->supply, &f->gas, &f->squeeze};
+    std::size_t dims[4];
+    for (int a = 0; a < 4; ++a) dims[a] = ax[a]->nodes.size();
+    auto value = [&](const std::size_t(&i)[4], int q) {
+      const std::size_t node = ((i[0] * dims[1] + i[1]) * dims[2] + i[2]) * dims[3] + i[3];
+      return static_cast<double>(
+          f->values[node * m::kFaceQuantities + static_cast<std::size_t>(q)]);
+    };
+    for (int trial = 0; trial < 400; ++trial) {
+      std::size_t cell[4];
+      double w[4], x[4], inv_width[4];
+      const bool at_node = trial % 8 == 0;
+      for (int a = 0; a < 4; ++a) {
+        if (dims[a] == 1) {  // a one-node axis (the downstroke's supply): that node alone
+          cell[a] = 0;
+          w[a] = 0.0;
+          x[a] = ax[a]->nodes[0];
+          inv_width[a] = 0.0;
+          continue;
+        }
+        cell[a] = std::min(static_cast<std::size_t>(u01(rng) * static_cast<double>(dims[a] - 1)),
+                           dims[a] - 2);
+        const double lo = ax[a]->nodes[cell[a]], hi = ax[a]->nodes[cell[a] + 1];
+        w[a] = at_node ? 0.0 : 0.02 + 0.96 * u01(rng);
+        x[a] = lo + w[a] * (hi - lo);
+        w[a] = (x[a] - lo) / (hi - lo);
+        inv_width[a] = 1.0 / (hi - lo);
+      }
+      const m::FaceSample s = m::sample_face(*f, x[0], x[1], x[2], x[3]);
+      double q_ref[m::kFaceQuantities] = {}, d_ref[4] = {};
+      for (int c = 0; c < 16; ++c) {
+        std::size_t i[4];
+        double weight = 1.0, dweight[4] = {1.0, 1.0, 1.0, 1.0};
+        for (int a = 0; a < 4; ++a) {
+          const bool upper = ((c >> a) & 1) != 0;
+          if (upper && dims[a] == 1)
+            weight = dweight[0] = dweight[1] = dweight[2] = dweight[3] = 0.0;
+          i[a] = cell[a] + (upper && dims[a] > 1 ? 1 : 0);
+          const double wa = upper ? w[a] : 1.0 - w[a];
+          weight *= wa;
+          for (int b = 0; b < 4; ++b) {
+            dweight[b] *= b == a ? (upper ? inv_width[a] : -inv_width[a]) : wa;
+          }
+        }
+        for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q)
+          q_ref[q] += weight * value(i, q);
+        for (int b = 0; b < 4; ++b) d_ref[b] += dweight[b] * value(i, m::kLoad);
+      }
+      // Relative to the cell's value scale: the largest |corner value| of the quantity.
+      double scale[m::kFaceQuantities] = {};
+      for (int c = 0; c < 16; ++c) {
+        std::size_t i[4];
+        for (int a = 0; a < 4; ++a) i[a] = cell[a] + (((c >> a) & 1) != 0 && dims[a] > 1 ? 1 : 0);
+        for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q) {
+          scale[q] = std::max(scale[q], std::abs(value(i, q)));
+        }
+      }
+      for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q) {
+        if (scale[q] > 0.0) worst_q = std::max(worst_q, std::abs(s.q[q] - q_ref[q]) / scale[q]);
+      }
+      const double d_got[4] = {s.d_load_dX, s.d_load_deta, s.d_load_dG, s.d_load_dS};
+      for (int b = 0; b < 4 && !at_node; ++b) {  // at a node the partials are one-sided
+        if (scale[m::kLoad] > 0.0) {
+          worst_d =
+              std::max(worst_d, std::abs(d_got[b] - d_ref[b]) / (scale[m::kLoad] * inv_width[b]));
+        }
+      }
+      ++samples;
+    }
+  }
+  std::printf(
+      "face sample vs the corner sum (%d samples): values %.2e, load partials %.2e "
+      "(relative to the cell's largest value)\n",
+      samples, worst_q, worst_d);
+  EXPECT_LE(worst_q, 1e-6);
+  EXPECT_LE(worst_d, 1e-6);
+}
+
 // Closed form: a parabolic film h = h₀ + αx² over |x| ≤ b/2 (α = 4δ/b²) approaching at ḣ < 0
 // with p = 0 at both edges carries, from h³p' = 12μḣx,
 //   W = (3μ|ḣ|/α)·[L/(h₀h_e) + atan(L√(α/h₀))/(h₀√(h₀α)) − b/h_e²],  L = b/2, h_e = h₀ + δ.

@@ -232,9 +232,9 @@ struct ReducedSection {
   double detach_psi{0.0}, d_detach_psi_d_h{0.0};
 };
 
-/// Reduced section at film h (m) for node conditions c. `full` = false computes only the
-/// loads and their derivative (the Newton iterations' need; the same values as `full`, with
-/// only f_load interpolated from the face table). No allocation.
+/// Reduced section at film h (m) for node conditions c. `full` = false sets only the loads,
+/// their derivatives and the supply-boundary functions (the Newton iterations' need; the same
+/// values as `full`); friction, x₁/b and the film left stay 0. No allocation.
 [[nodiscard]] ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
                                              double h_m, bool full = true) noexcept;
 
