@@ -159,8 +159,12 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
   }
   require(settings_.tolerance > 0.0 && settings_.tolerance < 0.1, "settings.tolerance (0, 0.1)");
   require(settings_.coupling_tolerance > 0.0, "settings.coupling_tolerance must be > 0");
-  require(settings_.max_local_iterations >= 1 && settings_.max_coupling_iterations >= 0 &&
-              settings_.cg_iterations >= 1 && settings_.evaporation_rows_per_step >= 0,
+  require(
+      settings_.max_coupling_iterations >= 1,
+      "settings.max_coupling_iterations = " + std::to_string(settings_.max_coupling_iterations) +
+          " (accepted ≥ 1: the carried ring reaction needs a restoring coupled iteration)");
+  require(settings_.max_local_iterations >= 1 && settings_.cg_iterations >= 1 &&
+              settings_.evaporation_rows_per_step >= 0,
           "settings: iteration counts");
   const std::size_t nn = static_cast<std::size_t>(n);
   require(data.compliance_m_per_N_per_m.size() == nn * nn,
@@ -582,7 +586,10 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // any film error there — the CG's inexactness, the squeeze's memory of h_prev — returns as a
   // reaction ~250× larger the next step, so every other step needed a coupled iteration (0.47
   // per step over the benchmark's cycle); the carried load is fed back unchanged, and the
-  // coupled residual grows only with the films' drift (0.30 per step).
+  // coupled residual grows only with the films' drift and the local solves' residuals (0.30
+  // per step with the face tree in double, 0.36 in single precision, ring_tables.cpp). It has
+  // no restoring term of its own: the coupled iterations keep |G| within the tolerance
+  // (max_coupling_iterations ≥ 1), so R stays within it of S(h_prev − d).
   for (int i = 0; i < n_; ++i) {
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
     bool conv = false;

@@ -181,8 +181,14 @@ inline Quad load_quad(const float* p) noexcept {
 // axes already reduced. Identical to Σ_corners Π w · f up to rounding. The table holds single
 // precision (6e-8 relative) and the tree runs in it, the four quantities of a node side by side
 // in one vector (15 vector interpolations for the values, the partials alongside; the double
-// tree this replaces took ~18 % of an estimator step): its rounding, a few 10⁻⁷ relative, is
-// far below the load balance's tolerance (10⁻⁵) and the interpolation error.
+// tree this replaces took ~18 % of an estimator step). Its rounding — up to ~3·10⁻⁶ of the
+// load, ~10⁻⁷ of a cell's largest value; a partial that is small against its cell loses its
+// digits — is below the local balance's tolerance (10⁻⁵ of F_R) and the interpolation error,
+// but not below what the ring's stiff bending modes amplify (×~250, ring_estimator.cpp step
+// (a)) against the coupling tolerance (10⁻⁴): over the benchmark's cycle it raises the coupled
+// iterations per step 0.30 → 0.36. Measured there, it is still the cheapest of three: mean /
+// median coupled step 21.6 / 15.7 µs in single precision, 22.4 / 16.2 with the load's tree in
+// double beside it (0.32 iterations), 23.3 / 16.7 all in double (two quantities per vector).
 FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const Cell& cg,
                    const Cell& cs) noexcept {
   const FaceCorners k = face_corners(t, cx, cr, cg, cs);

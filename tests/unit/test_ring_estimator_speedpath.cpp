@@ -150,14 +150,17 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   std::vector<double> per_node;
   int starved_steps = 0;
   long coupled_iterations = 0;
-  for (int k = 0; k < 3 * steps; ++k) {
+  // Seven cycles: two to reach the periodic bore film, one more for the carried reaction's
+  // residual to settle (its coupled iterations per cycle go 0.00, 0.18, then 0.35–0.38), then
+  // the evaluations over the third cycle and the coupled iterations over the last four.
+  for (int k = 0; k < 7 * steps; ++k) {
     in.crank_deg = (k % steps) * dtheta;
     in.cylinder_pressure_Pa = in.back_pressure_Pa =
         m::modelled_cylinder_pressure_Pa(r.cfg, in.crank_deg);
     ASSERT_NE(est.step(in), m::EstimatorStatus::kInvalidInput);
-    if (k < 2 * steps) continue;  // two cycles to reach the periodic bore film
+    if (k >= 3 * steps) coupled_iterations += est.coupling_iterations();
+    if (k < 2 * steps || k >= 3 * steps) continue;
     per_node.push_back(static_cast<double>(est.local_evaluations()) / n);
-    coupled_iterations += est.coupling_iterations();
     if (est.x1_over_b()[0] > 1e-3) ++starved_steps;
   }
   ASSERT_GT(starved_steps, steps / 20);  // the cycle does starve
@@ -170,12 +173,13 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   EXPECT_LE(p99, 9.0);
   EXPECT_LE(per_node.back(), 12.0);
   // The local balances carry the load each node carried at the end of the last step; the ring's
-  // stiff bending modes then leave a coupled residual that grows only with the films' drift.
-  // With S(h − d) of the local films instead (their stiff-mode error fed back, ×~250 a step),
-  // every other step needed a coupled iteration: 0.47 per step.
-  const double its = static_cast<double>(coupled_iterations) / steps;
-  std::printf("coupled iterations per step: mean %.3f\n", its);
-  EXPECT_LE(its, 0.4);
+  // stiff bending modes then leave a coupled residual that grows only with the films' drift and
+  // the local residuals: 0.36 coupled iterations per step (cycles 4–7). With S(h − d) of the
+  // local films instead (their stiff-mode error fed back, ×~250 a step) every other step
+  // needed one: 0.47.
+  const double its = static_cast<double>(coupled_iterations) / (4.0 * steps);
+  std::printf("coupled iterations per step (cycles 4-7): mean %.3f\n", its);
+  EXPECT_LE(its, 0.42);
 }
 
 TEST(RingEstimatorSpeedPath, ViscosityFollowsAChangedFilmTemperature) {

@@ -202,7 +202,7 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
   const m::RingTablesView t = tables().view();
   std::mt19937_64 rng = ringguard::test::test_rng();
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  double worst_q = 0.0, worst_d = 0.0;
+  double worst_q = 0.0, worst_d = 0.0, worst_load = 0.0;
   int samples = 0;
   for (const m::FaceTableView* f : {&t.upstroke, &t.downstroke}) {
     const m::AxisView* ax[4] = {&f->film, &f->supply, &f->gas, &f->squeeze};
@@ -265,9 +265,15 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
       for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q) {
         if (scale[q] > 0.0) worst_q = std::max(worst_q, std::abs(s.q[q] - q_ref[q]) / scale[q]);
       }
+      // The load against its own value, where it is not a near-cancellation of its corners:
+      // what the load balance sees (single-precision tree, ring_tables.cpp).
+      if (std::abs(q_ref[m::kLoad]) > 1e-3 * scale[m::kLoad]) {
+        worst_load = std::max(
+            worst_load, std::abs(s.q[m::kLoad] - q_ref[m::kLoad]) / std::abs(q_ref[m::kLoad]));
+      }
       const double d_got[4] = {s.d_load_dX, s.d_load_deta, s.d_load_dG, s.d_load_dS};
-      for (int b = 0; b < 4 && !at_node; ++b) {  // at a node the partials are one-sided
-        if (scale[m::kLoad] > 0.0) {
+      for (int b = 0; b < 4 && !at_node; ++b) {             // at a node the partials are one-sided
+        if (scale[m::kLoad] > 0.0 && inv_width[b] > 0.0) {  // not along a one-node axis
           worst_d =
               std::max(worst_d, std::abs(d_got[b] - d_ref[b]) / (scale[m::kLoad] * inv_width[b]));
         }
@@ -277,10 +283,11 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
   }
   std::printf(
       "face sample vs the corner sum (%d samples): values %.2e, load partials %.2e "
-      "(relative to the cell's largest value)\n",
-      samples, worst_q, worst_d);
+      "(relative to the cell's largest value); load %.2e of its own value\n",
+      samples, worst_q, worst_d, worst_load);
   EXPECT_LE(worst_q, 1e-6);
   EXPECT_LE(worst_d, 1e-6);
+  EXPECT_LE(worst_load, 2e-5);
 }
 
 // Closed form: a parabolic film h = h₀ + αx² over |x| ≤ b/2 (α = 4δ/b²) approaching at ḣ < 0
@@ -524,6 +531,12 @@ TEST(RingEstimator, RejectsBadInputsWithoutAdvancing) {
   EXPECT_NE(bad_model.error().find("compliance"), std::string::npos) << bad_model.error();
   m::RingEstimator bad_est(bad_model);
   EXPECT_EQ(bad_est.step(in), m::EstimatorStatus::kInvalidInput);
+  m::RingEstimatorSettings no_coupling;  // the carried reaction would drift (ring_estimator.cpp)
+  no_coupling.max_coupling_iterations = 0;
+  const m::RingEstimatorModel drifting(t, data.view(), no_coupling);
+  EXPECT_FALSE(drifting.ok());
+  EXPECT_NE(drifting.error().find("max_coupling_iterations"), std::string::npos)
+      << drifting.error();
   EXPECT_TRUE(model.ok()) << model.error();
 }
 

@@ -21,7 +21,10 @@
 //         G(h) = F_L(h) − F_R − S(h − d) = 0.                                  (*)
 //     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + R_i with the
 //     ring's elastic reaction frozen at the load the node carried at the end of the last step,
-//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (exact for the local nonlinearity: squeeze,
+//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (a node held at a detachment limit: S(h_p − d);
+//     |G| ≤ the coupling tolerance on every converged step, so R stays within it of
+//     S(h_p − d) — a restoring coupled iteration is required, max_coupling_iterations ≥ 1)
+//     (exact for the local nonlinearity: squeeze,
 //     starvation, the σ branch, the detachment jump; why not S(h_p − d): ring_estimator.cpp,
 //     step (a)). A Newton
 //     step that would cross a supply-regime boundary (the flooded→starved kink ψ = 1, the
@@ -39,11 +42,11 @@
 //     iteration: N section evaluations and one S·x per trial, per CG iteration one S·x and
 //     two V products (N² each). Nodes at a detachment limit are held there (any load in
 //     the jump is an equilibrium, as in the section). Local evaluations that are not
-//     expected to be the last carry only the loads (reduced_section `full` = false: f_load
-//     alone from the face table); a coupled trial film within 10⁻³ of the node's last
-//     evaluation moves that evaluation's loads along their tangents instead of evaluating
-//     again; the outputs take the full section at the films (or the last full evaluation so
-//     moved: friction, x₁ and film left held, ≲ 10⁻³ relative);
+//     expected to be the last carry only the loads (reduced_section `full` = false: the
+//     outputs friction, x₁ and film left are not formed); a coupled trial film within 10⁻³ of the
+//     node's last evaluation moves that evaluation's loads along their tangents instead of
+//     evaluating again; the outputs take the full section at the films (or the last full evaluation
+//     so moved: friction, x₁ and film left held, ≲ 10⁻³ relative);
 //  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.
@@ -95,7 +98,8 @@ struct RingEstimatorSettings {
                                      ///< its own film error is second order, ≲ 10⁻⁶ h)
   double coupling_tolerance{1e-4};   ///< max |G_i| of (*) relative to F_R
   int max_local_iterations{30};      ///< per node and step
-  int max_coupling_iterations{3};    ///< coupled Newton iterations per step
+  int max_coupling_iterations{3};    ///< coupled Newton iterations per step, ≥ 1 (with none the
+                                     ///< carried reaction would drift, step (a))
   int cg_iterations{2};              ///< preconditioned CG iterations per coupled iteration
   int evaporation_rows_per_step{1};  ///< bore-temperature rows refreshed per step (round robin;
                                      ///< 120 rows at 10 kHz: all every 12 ms, ≪ the wall's

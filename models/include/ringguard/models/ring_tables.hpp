@@ -234,7 +234,8 @@ struct ReducedSection {
 
 /// Reduced section at film h (m) for node conditions c. `full` = false sets only the loads,
 /// their derivatives and the supply-boundary functions (the Newton iterations' need; the same
-/// values as `full`); friction, x₁/b and the film left stay 0. No allocation.
+/// values as `full`); friction and the film left stay 0, and x₁/b too unless the section has
+/// no attached film (h ≤ σ or detached: 1). No allocation.
 [[nodiscard]] ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
                                              double h_m, bool full = true) noexcept;
 
