@@ -44,28 +44,26 @@ inline Cell locate(const AxisView& a, double x) noexcept {
   const double* v = a.nodes.data();
   if (!(x > v[0])) return {0, 0.0, 0.0};  // also NaN → clamped low
   if (!(x < v[n - 1])) return {n - 2, 1.0, 0.0};
-  int i = 0;
   if (a.uniform) {  // one division: the cell width is the axis's
     const double inv = (n - 1) / (v[n - 1] - v[0]);
-    i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
+    const int i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
     return {i, (x - v[i]) * inv, inv};
-  } else {
-    // The last node ≤ x (v[0] < x < v[n−1] here): the count of interior nodes ≤ x. The
-    // compares are independent of each other (a bisection's are a chain of dependent loads),
-    // branch-free, two per vector; the face axes this serves have 17 and 25 nodes.
-    using D2 = double __attribute__((vector_size(16)));
-    using L2 = long long __attribute__((vector_size(16)));
-    const D2 xx = {x, x};
-    L2 count = {0, 0};
-    int k = 1;
-    for (; k + 1 < n - 1; k += 2) {
-      D2 vk;
-      std::memcpy(&vk, v + k, sizeof vk);
-      count -= vk <= xx;  // −1 where true
-    }
-    i = static_cast<int>(count[0] + count[1]);
-    for (; k < n - 1; ++k) i += v[k] <= x ? 1 : 0;
   }
+  // The last node ≤ x (v[0] < x < v[n−1] here): the count of interior nodes ≤ x. The compares
+  // are independent of each other (a bisection's are a chain of dependent loads), branch-free,
+  // two per vector; the face axes this serves have 17 and 25 nodes.
+  using D2 = double __attribute__((vector_size(16)));
+  using L2 = long long __attribute__((vector_size(16)));
+  const D2 xx = {x, x};
+  L2 count = {0, 0};
+  int k = 1;
+  for (; k + 1 < n - 1; k += 2) {
+    D2 vk;
+    std::memcpy(&vk, v + k, sizeof vk);
+    count -= vk <= xx;  // −1 where true
+  }
+  int i = static_cast<int>(count[0] + count[1]);
+  for (; k < n - 1; ++k) i += v[k] <= x ? 1 : 0;
   const double inv_d = 1.0 / (v[i + 1] - v[i]);
   return {i, (x - v[i]) * inv_d, inv_d};
 }

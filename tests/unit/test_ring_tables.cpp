@@ -234,14 +234,14 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
         inv_width[a] = 1.0 / (hi - lo);
       }
       const m::FaceSample s = m::sample_face(*f, x[0], x[1], x[2], x[3]);
-      double q_ref[m::kFaceQuantities] = {}, d_ref[4] = {};
+      // Relative to the cell's value scale: the largest |corner value| of the quantity. On a
+      // one-node axis the upper corner is the node itself, with weight w = 0 (and ∂w = 0).
+      double q_ref[m::kFaceQuantities] = {}, d_ref[4] = {}, scale[m::kFaceQuantities] = {};
       for (int c = 0; c < 16; ++c) {
         std::size_t i[4];
         double weight = 1.0, dweight[4] = {1.0, 1.0, 1.0, 1.0};
         for (int a = 0; a < 4; ++a) {
           const bool upper = ((c >> a) & 1) != 0;
-          if (upper && dims[a] == 1)
-            weight = dweight[0] = dweight[1] = dweight[2] = dweight[3] = 0.0;
           i[a] = cell[a] + (upper && dims[a] > 1 ? 1 : 0);
           const double wa = upper ? w[a] : 1.0 - w[a];
           weight *= wa;
@@ -252,12 +252,6 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
         for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q)
           q_ref[q] += weight * value(i, q);
         for (int b = 0; b < 4; ++b) d_ref[b] += dweight[b] * value(i, m::kLoad);
-      }
-      // Relative to the cell's value scale: the largest |corner value| of the quantity.
-      double scale[m::kFaceQuantities] = {};
-      for (int c = 0; c < 16; ++c) {
-        std::size_t i[4];
-        for (int a = 0; a < 4; ++a) i[a] = cell[a] + (((c >> a) & 1) != 0 && dims[a] > 1 ? 1 : 0);
         for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q) {
           scale[q] = std::max(scale[q], std::abs(value(i, q)));
         }

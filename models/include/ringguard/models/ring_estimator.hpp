@@ -19,34 +19,31 @@
 //     span{1, cos φ, sin φ}). Eliminating (t₀, t_x, t_y): P(h − d) = −C(F_R − F_L) and
 //     Q(F_R − F_L) = 0, i.e. with the ring's bending stiffness S = C⁺ = (C + Q)⁻¹ − Q,
 //         G(h) = F_L(h) − F_R − S(h − d) = 0.                                  (*)
-//     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + R_i with the
+//     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + R_i (exact for
+//     the local nonlinearity: squeeze, starvation, the σ branch, the detachment jump) with the
 //     ring's elastic reaction frozen at the load the node carried at the end of the last step,
-//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (a node held at a detachment limit: S(h_p − d);
+//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (a node held at a detachment limit: S(h_p − d)).
 //     |G| ≤ the coupling tolerance on every converged step, so R stays within it of
-//     S(h_p − d) — a restoring coupled iteration is required, max_coupling_iterations ≥ 1)
-//     (exact for the local nonlinearity: squeeze,
-//     starvation, the σ branch, the detachment jump; why not S(h_p − d): ring_estimator.cpp,
-//     step (a)). A Newton
-//     step that would cross a supply-regime boundary (the flooded→starved kink ψ = 1, the
-//     detachment jump ψ = ψ_det) stops just across it, the boundary located on its own smooth
-//     function (w = 1/ψ, √(ψ_det·w)) — the load curve's slope on one side says nothing about
-//     the other, and a bisection over the band where the flooded intake vanishes took ~22
-//     evaluations; a last step that moves the film by ≤ 10⁻³ (relative; 10⁻⁵ on a starved
-//     film) is closed along the evaluation's tangent instead of evaluated (second-order
-//     film error), then
-//     (b) coupled Newton iterations on (*) with Jacobian −(K + S), K = diag(−dF_L/dh),
-//     solved by preconditioned conjugate gradients (single precision: the CG only chooses
-//     the direction, the merit is double) with the modal preconditioner
-//     V diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform
-//     film stiffness, and a backtracking line search on max|G_i|/F_R. Cost per coupled
-//     iteration: N section evaluations and one S·x per trial, per CG iteration one S·x and
-//     two V products (N² each). Nodes at a detachment limit are held there (any load in
-//     the jump is an equilibrium, as in the section). Local evaluations that are not
-//     expected to be the last carry only the loads (reduced_section `full` = false: the
-//     outputs friction, x₁ and film left are not formed); a coupled trial film within 10⁻³ of the
-//     node's last evaluation moves that evaluation's loads along their tangents instead of
-//     evaluating again; the outputs take the full section at the films (or the last full evaluation
-//     so moved: friction, x₁ and film left held, ≲ 10⁻³ relative);
+//     S(h_p − d); a restoring coupled iteration is required (max_coupling_iterations ≥ 1);
+//     why not S(h_p − d) itself: ring_estimator.cpp, step (a). A Newton step that would cross a
+//     supply-regime boundary (the flooded→starved kink ψ = 1, the detachment jump ψ = ψ_det) stops
+//     just across it, the boundary located on its own smooth function (w = 1/ψ, √(ψ_det·w)) — the
+//     load curve's slope on one side says nothing about the other, and a bisection over the band
+//     where the flooded intake vanishes took ~22 evaluations; a last step that moves the film by ≤
+//     10⁻³ (relative; 10⁻⁵ on a starved film) is closed along the evaluation's tangent instead of
+//     evaluated (second-order film error), then (b) coupled Newton iterations on (*) with Jacobian
+//     −(K + S), K = diag(−dF_L/dh), solved by preconditioned conjugate gradients (single precision:
+//     the CG only chooses the direction, the merit is double) with the modal preconditioner V
+//     diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform film
+//     stiffness, and a backtracking line search on max|G_i|/F_R. Cost per coupled iteration: N
+//     section evaluations and one S·x per trial, per CG iteration one S·x and two V products (N²
+//     each). Nodes at a detachment limit are held there (any load in the jump is an equilibrium, as
+//     in the section). Local evaluations that are not expected to be the last carry only the loads
+//     (reduced_section `full` = false: the outputs friction, x₁ and film left are not formed); a
+//     coupled trial film within 10⁻³ of the node's last evaluation moves that evaluation's loads
+//     along their tangents instead of evaluating again; the outputs take the full section at the
+//     films (or the last full evaluation so moved: friction, x₁ and film left held, ≲ 10⁻³
+//     relative);
 //  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.
