@@ -274,12 +274,14 @@ constexpr DatasetSpec kDatasets[] = {
      .shape = shape(fixed(1)),
      .units = "1",
      .description = "model steps between the camera frames the Kalman gain was designed for "
-                    "(offline::ThermalRom::camera_period_steps): call correct() at that cadence",
+                    "(offline::ThermalRom::camera_period_steps; default 4 of 10 ms = 40 ms): "
+                    "call correct() at that cadence",
      .min_value = 1},
     {.path = "/sapphire/step_s",
      .shape = shape(fixed(1)),
      .units = "s",
-     .description = "step of the discrete model",
+     .description = "step of the discrete model (offline::ThermalRomOptions::step_s, default "
+                    "0.01); the real-time loop needs a whole number of its own step",
      .min_value = 0,
      .min_exclusive = true},
     {.path = "/sapphire/reference_temp_K",

@@ -32,8 +32,8 @@ target_include_directories(ringguard_bench_ring_estimator PRIVATE ${PROJECT_SOUR
 ringguard_warnings(ringguard_bench_ring_estimator)
 
 # The estimator step as the loop runs it (issue 6 "Speed"): the ring alone and with the
-# sapphire thermal sub-step composed in (CylinderEstimator), at a 1 ms and a 10 ms thermal
-# model, percentiles over 100 000 individually timed steps; and the 10 ms sub-rate's
+# sapphire thermal sub-step composed in (CylinderEstimator), at a 1 ms and the default 10 ms
+# thermal model, percentiles over 100 000 individually timed steps; and the 10 ms sub-rate's
 # accuracy against 1 ms. A plain program; setup builds two reduced thermal models.
 add_executable(ringguard_bench_cylinder_estimator bench_cylinder_estimator.cpp)
 target_link_libraries(ringguard_bench_cylinder_estimator PRIVATE ringguard::offline

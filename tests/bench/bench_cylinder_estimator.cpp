@@ -1,12 +1,14 @@
 // The estimator step of the real-time loop, timed step by step (issue 6 "Speed": median
 // ≤ 10 µs, p99.9 ≤ 25 µs for 91 nodes with the bore state and the thermal sub-step):
 //   1. the ring alone (RingEstimator::step, bore temperatures held);
-//   2. the composed step (CylinderEstimator::step) with the optical engine's sapphire model at
-//      its built step (1 ms: order and sizes printed) — ring + one thermal phase per step;
-//   3. the same with the model rebuilt at a 10 ms step, and what that sub-rate costs in
-//      accuracy: both composed objects driven with the same ring inputs and a fixed measured
-//      film temperature (so the friction history is identical), compared at every 10 ms
-//      (bore node temperatures, risk index).
+//   2. the composed step (CylinderEstimator::step) with the optical engine's sapphire model
+//      built at a 1 ms step (order and sizes printed) — ring + one thermal phase per step, 10
+//      phases per thermal step;
+//   3. the same at the default 10 ms step (offline::ThermalRomOptions::step_s; 100 phases),
+//      and what that sub-rate costs in accuracy against 1 ms: both composed objects driven
+//      with the same ring inputs and a fixed measured film temperature (so the friction
+//      history is identical), compared at every 10 ms (bore node temperatures, risk index).
+// Both models keep the default camera period (40 ms: 40 steps of 1 ms, 4 of 10 ms).
 // Each run: 3 warm-up cycles, then ≥ 100 000 steps at 10 kHz through consecutive crank angles
 // (1500 rpm: 125 cycles), each step timed alone (steady_clock); percentiles and a histogram.
 // A plain program (setup builds the ring tables and two reduced thermal models: minutes):
@@ -99,14 +101,17 @@ struct Coupling {
 
 o::SapphireModel build(const m::EngineConfig& cfg, double step_s) {
   o::SapphireModelOptions opt;
+  const double camera_period_s = opt.rom.camera_period_steps * opt.rom.step_s;
   opt.rom.step_s = step_s;
+  opt.rom.camera_period_steps = static_cast<int>(std::lround(camera_period_s / step_s));
   o::SapphireModel sm =
       o::build_sapphire_model(o::sapphire_model_setup(cfg, o::gas_side_cycle(cfg), opt));
   std::printf(
-      "sapphire model at step %.0f ms: order %d, %d inputs, %ld node outputs, %ld camera "
-      "zones, %d stress points (%d rows); built in %.1f s\n",
-      1e3 * step_s, sm.rom.order, sm.rom.zone_count + 4,
-      static_cast<long>(sm.rom.node_output.rows()), static_cast<long>(sm.rom.camera_output.rows()),
+      "sapphire model at step %.0f ms%s: order %d, %d inputs, %ld node outputs, %ld camera "
+      "zones (a frame every %d steps), %d stress points (%d rows); built in %.1f s\n",
+      1e3 * step_s, step_s == o::ThermalRomOptions{}.step_s ? " (the default)" : "", sm.rom.order,
+      sm.rom.zone_count + 4, static_cast<long>(sm.rom.node_output.rows()),
+      static_cast<long>(sm.rom.camera_output.rows()), sm.rom.camera_period_steps,
       sm.rom.stress_point_count, 3 * sm.rom.stress_point_count, sm.build_s);
   return sm;
 }
@@ -190,9 +195,9 @@ int main(int argc, char** argv) {
   const o::SapphireModel sm10 = build(cfg, 1e-2);
   const m::SapphireRomView v10 = sm10.online->view();
   const Coupling c10(cfg, sm10, v10);
-  // 3. Composed, 10 ms model: timing, then accuracy against the 1 ms model.
-  if (const int rc =
-          time_composed(v10, c10, nullptr, "composed step, thermal model at 10 ms (100 phases)")) {
+  // 3. Composed, 10 ms model (the default): timing, then accuracy against the 1 ms model.
+  if (const int rc = time_composed(v10, c10, nullptr,
+                                   "composed step, thermal model at 10 ms (100 phases, default)")) {
     return rc;
   }
   {  // Accuracy of the 10 ms sub-rate: identical friction history (fixed film temperature).

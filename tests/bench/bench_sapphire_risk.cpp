@@ -2,8 +2,9 @@
 // for the shipped optical-engine configuration's model (tools/configs/optical_engine.toml:
 // 72 × 60 × 4 FE mesh, offline::sapphire_model_setup() defaults — zones, monitoring grid,
 // stress points at the through-wall pairs from the thermo-elastic FE; the order comes from
-// the error target, so it is printed). The model runs at a 1 ms sub-rate of the 10 kHz loop:
-// its step must fit in one 100 µs loop step next to everything else.
+// the error target, so it is printed). The model runs at its default 10 ms sub-rate of the
+// 10 kHz loop, which spreads one step over the 100 loop steps of the next sub-interval
+// (models/cylinder_estimator.hpp); timed here whole, as step() does it.
 //   build/release/tests/bench/ringguard_bench_sapphire_risk --benchmark_repetitions=10
 //     --benchmark_report_aggregates_only=true
 // Setup builds the reduced model (about a minute) before timing.

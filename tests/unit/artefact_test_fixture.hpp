@@ -65,6 +65,10 @@ inline SapphireFixture build_sapphire() {
   };
   offline::ThermalRomOptions opt;
   opt.reference_temp_K = 340.0;
+  // 1 ms, not the default 10 ms, and a 5 ms camera period: the loop tests (test_loop.cpp)
+  // replay 0.2–0.5 s sessions with IR frames every 10 ms and count thermal steps and
+  // corrections, which needs a model step and camera period shorter than the frame interval.
+  opt.step_s = 1e-3;
   opt.camera_period_steps = 5;
   opt.film_wall_temp_K = {345.0, 330.0, 338.0, 336.0};  // not the ambients: must round-trip
   SapphireFixture f;

@@ -180,7 +180,7 @@ TEST(Loop, ConfigureRefusesWhatCannotRun) {
   EXPECT_FALSE(loop.configure(metal, kHash, fixture().artefact));
   EXPECT_NE(loop.error().find("sapphire"), std::string::npos) << loop.error();
   models::EngineConfig bad = fixture().cfg;
-  bad.loop.step_period_s = 3e-4;  // the 1 ms thermal step is not a whole number of 0.3 ms
+  bad.loop.step_period_s = 3e-4;  // the fixture's 1 ms thermal step is not a whole number of 0.3 ms
   bad.loop.telemetry_period_s = 3e-4;
   EXPECT_FALSE(loop.configure(bad, kHash, fixture().artefact));
   EXPECT_NE(loop.error().find("whole number"), std::string::npos) << loop.error();

@@ -230,13 +230,15 @@ TEST(SapphireRisk, CorrectionAppliesTheGainToTransformedInnovations) {
 
 // A correction folded into a phased step (what the real-time loop does with an IR frame) is
 // correct() followed by step(): bit-identical state, node temperatures, heating rates and
-// risk, for any number of phases; all zones invalid: the plain step; wrong sizes refused.
+// risk, for any number of phases — 100 is the default 10 ms model at the 10 kHz loop, more
+// phases than this small view has products, so most do no work; all zones invalid: the
+// plain step; wrong sizes refused.
 TEST(SapphireRisk, PhasedStepWithCorrectionIsCorrectThenStep) {
   for (double slope : {1.0, 2.0}) {
     ViewData d = small_view(slope);
     const std::vector<double> u{1000.0}, u2{1500.0};
     const std::vector<double> y{kRef_K + 0.1 / slope + 1.0, kRef_K + 0.2 / slope - 1.0};
-    for (int phases : {1, 3, 7}) {
+    for (int phases : {1, 3, 7, 100}) {
       for (const std::vector<std::uint8_t>& valid :
            {std::vector<std::uint8_t>{1, 1}, std::vector<std::uint8_t>{1, 0},
             std::vector<std::uint8_t>{0, 0}}) {

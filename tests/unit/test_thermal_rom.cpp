@@ -206,11 +206,12 @@ TEST(ThermalRom, ReducedSteadyStateEqualsFeSteadyState) {
     worst = std::max(worst, std::abs(t_rom[i] - ss[nd]));
     rise = std::max(rise, std::abs(ss[nd] - 300.0));
   }
-  // The stepped model settles there too (≈ 5 slowest time constants).
+  // The stepped model settles there too: 4 × 2^18 steps, 10 486 s at 10 ms (≈ 50 slowest
+  // time constants; 1049 s, ≈ 5, at 1 ms).
   Eigen::VectorXd z = rom_uniform_state(rom, 330.0);
   ThermalRom rom_slow = rom;
   Eigen::MatrixXd a_big = rom.transition;
-  for (int i = 0; i < 18; ++i) a_big = a_big * a_big;  // 2^18 steps of 1 ms ≈ 262 s
+  for (int i = 0; i < 18; ++i) a_big = a_big * a_big;  // 2^18 steps
   rom_slow.transition = a_big;
   rom_slow.input = (a_big - Eigen::MatrixXd::Identity(rom.order, rom.order)) *
                    rom.system.partialPivLu().solve(rom.input_rate);
@@ -218,8 +219,9 @@ TEST(ThermalRom, ReducedSteadyStateEqualsFeSteadyState) {
   const double settled = (rom_node_temperatures_K(rom, z) - t_rom).cwiseAbs().maxCoeff();
   std::printf(
       "steady state: order %d of %d, max |ROM − FE| %.2e K of %.1f K (steady_state_error "
-      "%.1e); stepped ≈ 1050 s: %.2e K off\n",
-      rom.order, rom.intermediate_order, worst, rise, rom.steady_state_error, settled);
+      "%.1e); stepped %.0f s: %.2e K off\n",
+      rom.order, rom.intermediate_order, worst, rise, rom.steady_state_error,
+      4.0 * std::ldexp(rom.step_s, 18), settled);
   EXPECT_LT(worst, 1e-7 * rise);
   EXPECT_LT(settled, 1e-6 * rise);
 }
@@ -394,6 +396,8 @@ TEST(ThermalRom, ReducedModelFollowsNonlinearFeOnMovingRing) {
   // Cycle average per crank revolution (40 ms): the mesh's fastest time constant (≈ 0.25 s
   // here) spans 6 revolutions, so the within-revolution ripple is small at mesh resolution —
   // measured below as the time-resolved model (1 ms sub-steps) minus the cycle-averaged one.
+  // The accuracy figures are the model at its default step (10 ms, 4 per revolution); the
+  // ripple uses the same model discretised at 1 ms, which resolves the revolution.
   const double t_rev = 2 * kPi / heat.speed_rad_per_s, t_end = 3.0;
   const int revs = static_cast<int>(std::round(t_end / t_rev));
   std::vector<Eigen::VectorXd> u_rev;
@@ -426,18 +430,23 @@ TEST(ThermalRom, ReducedModelFollowsNonlinearFeOnMovingRing) {
       }
     }
   }
-  const int steps_per_rev = static_cast<int>(std::round(t_rev / opt.step_s));
-  ASSERT_NEAR(steps_per_rev * opt.step_s, t_rev, 1e-12);
+  // Model steps per revolution: a whole number at the default step and at 1 ms.
+  const auto steps_per_rev = [&](const ThermalRom& rom) {
+    const int n = static_cast<int>(std::round(t_rev / rom.step_s));
+    EXPECT_NEAR(n * rom.step_s, t_rev, 1e-12) << rom.step_s;
+    return n;
+  };
 
   const auto run = [&](const ThermalRom& rom, bool time_resolved,
                        std::vector<Eigen::VectorXd>* out) {
     RingRun r;
+    const int per_rev = steps_per_rev(rom);
     Eigen::VectorXd z = rom_uniform_state(rom, t0_K);
     for (int k = 0; k < revs; ++k) {
-      for (int s = 0; s < steps_per_rev; ++s) {
-        const double t = k * t_rev + s * opt.step_s;
+      for (int s = 0; s < per_rev; ++s) {
+        const double t = k * t_rev + s * rom.step_s;
         z = rom_step(rom, z,
-                     time_resolved ? zone_mean(fe, zmap, 12, heat.nodal_mean(t, t + opt.step_s, 2))
+                     time_resolved ? zone_mean(fe, zmap, 12, heat.nodal_mean(t, t + rom.step_s, 2))
                                    : u_rev[static_cast<std::size_t>(k)]);
       }
       const Eigen::VectorXd temps = rom_node_temperatures_K(rom, z);
@@ -465,16 +474,21 @@ TEST(ThermalRom, ReducedModelFollowsNonlinearFeOnMovingRing) {
 
   const ThermalRom rom = build_thermal_rom(fe, zones, outs, opt);
   std::printf(
-      "moving ring: %d zones, %d node outputs, intermediate %d, order %d (target %.1f %%)\n",
+      "moving ring: %d zones, %d node outputs, intermediate %d, order %d (target %.1f %%), "
+      "step %.0f ms\n",
       rom.zone_count, static_cast<int>(rom.node_output.rows()), rom.intermediate_order, rom.order,
-      100 * opt.error_target);
+      100 * opt.error_target, 1e3 * rom.step_s);
   std::printf("  order  step error  Hankel tail\n");
   for (const auto& e : rom.error_vs_order) {
     std::printf("  %5d  %9.2e  %11.2e\n", e.order, e.step_error, e.hankel_tail);
   }
+  const RingRun main = run(rom, false, nullptr);
+  ThermalRomOptions o_1ms = opt;
+  o_1ms.step_s = 1e-3;
+  const ThermalRom rom_1ms = build_thermal_rom_with_order(fe, zones, outs, o_1ms, rom.order);
   std::vector<Eigen::VectorXd> cycle_avg, resolved;
-  const RingRun main = run(rom, false, &cycle_avg);
-  (void)run(rom, true, &resolved);
+  (void)run(rom_1ms, false, &cycle_avg);
+  (void)run(rom_1ms, true, &resolved);
   double ripple = 0.0;
   for (std::size_t k = 0; k < cycle_avg.size(); ++k) {
     ripple = std::max(ripple, (resolved[k] - cycle_avg[k]).cwiseAbs().maxCoeff());
@@ -526,9 +540,9 @@ TEST(ThermalRom, ReducedModelFollowsNonlinearFeOnMovingRing) {
     const ThermalRom ref = build_thermal_rom_with_order(fe, zones, outs, o, 0);
     std::vector<Eigen::VectorXd> ref_t;
     Eigen::VectorXd z = rom_uniform_state(ref, t0_K);
+    const int per_rev = steps_per_rev(ref);
     for (int k = 0; k < revs; ++k) {
-      for (int s = 0; s < steps_per_rev; ++s)
-        z = rom_step(ref, z, u_rev[static_cast<std::size_t>(k)]);
+      for (int s = 0; s < per_rev; ++s) z = rom_step(ref, z, u_rev[static_cast<std::size_t>(k)]);
       ref_t.push_back(rom_node_temperatures_K(ref, z));
     }
     std::printf("  reduction alone (vs the %d-state intermediate model):", ref.order);
@@ -537,8 +551,7 @@ TEST(ThermalRom, ReducedModelFollowsNonlinearFeOnMovingRing) {
       Eigen::VectorXd zz = rom_uniform_state(m, t0_K);
       double e = 0.0;
       for (int k = 0; k < revs; ++k) {
-        for (int s = 0; s < steps_per_rev; ++s)
-          zz = rom_step(m, zz, u_rev[static_cast<std::size_t>(k)]);
+        for (int s = 0; s < per_rev; ++s) zz = rom_step(m, zz, u_rev[static_cast<std::size_t>(k)]);
         e = std::max(e, (rom_node_temperatures_K(m, zz) - ref_t[static_cast<std::size_t>(k)])
                             .cwiseAbs()
                             .maxCoeff());

@@ -218,9 +218,12 @@ void add_thermal(CLI::App& app, int& exit_code) {
   sub->add_option("-o,--output", opts->output, "HDF5 file to write (schema ringguard.thermal/1)");
   sub->add_option("--duration", opts->duration_s,
                   "seconds of friction heat; a whole number of --interval (default 60)");
-  sub->add_option("--interval", opts->interval_s,
-                  "comparison interval, s; a whole number of sapphire.thermal_time_step_s "
-                  "(default 1)");
+  char interval_help[200];
+  std::snprintf(interval_help, sizeof interval_help,
+                "comparison interval, s; a whole number of sapphire.thermal_time_step_s and of "
+                "the reduced model's step (%g s) (default 1)",
+                offline::SapphireModelOptions{}.rom.step_s);
+  sub->add_option("--interval", opts->interval_s, interval_help);
   sub->add_option("--friction-scale", opts->friction_scale,
                   "factor on the cycle's friction heat, ≥ 0, e.g. 10 for a scuffing-level "
                   "load (default 1)");

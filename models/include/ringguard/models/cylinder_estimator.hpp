@@ -21,12 +21,13 @@
 //     (SapphireRiskModel::begin_phased_step), whose work is then done in L equal phases, one
 //     per loop step of the next sub-interval (state rows, node rows, camera rows, stress rows,
 //     and the commit with the risk index in the last). So the thermal outputs — and the bore
-//     temperature of step 1 — lag the friction by one sub-interval (1 ms at a 1 ms model),
-//     far below the wall's thermal time (heating_rate_window_s = 0.2 s; sapphire diffusion
-//     over 1 mm ≈ 0.1 s).
+//     temperature of step 1 — lag the friction by one sub-interval (10 ms at the default
+//     10 ms model), a tenth of the wall's fastest thermal time (sapphire diffusion over 1 mm
+//     ≈ 0.1 s; heating_rate_window_s = 0.2 s).
 //
 // Sub-rate. The sub-interval is the reduced model's own step (SapphireRomView::step_s, built
-// offline: offline::ThermalRomOptions::step_s), a whole number of loop steps. What it costs
+// offline: offline::ThermalRomOptions::step_s, 10 ms by default), a whole number of loop
+// steps (100 at the 10 kHz loop: one thermal step's work in 100 phases). What it costs
 // in accuracy and time is measured in tests/bench/bench_cylinder_estimator.cpp (models/README.md).
 //
 // Life cycle: CylinderEstimator holds references to a RingEstimatorModel and a

@@ -6,7 +6,7 @@
 // V(T) = T_ref + ∫_{T_ref}^{T} (k/k_ref)^p (see thermal_rom.hpp). One step of Δt:
 //     z⁺ = A_d z + B_d u,   u = [zone heat fluxes (W/m²) ; V(T∞_s) − T_ref for the 4 films],
 // exact for fluxes constant over the step: pass the mean flux of the sub-step (e.g. the
-// 10 loop steps of 100 µs in a 1 ms sub-step, time-weighted).
+// 100 loop steps of 100 µs in the default 10 ms sub-step, time-weighted).
 // Outputs, after every step and correction:
 //   - node temperatures T_i = V⁻¹(T_ref + row_i · z) at the monitoring grid, the wall pairs
 //     and the stress points (the inverse transform by table, linear in V between points);

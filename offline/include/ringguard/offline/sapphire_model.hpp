@@ -27,7 +27,7 @@
 // nonlinear FE (k(T)), backward Euler at the configured thermal_time_step_s and at half of
 // it, Richardson-extrapolated (first order: 2 T(Δt/2) − T(Δt)); the size of that correction
 // is reported as the truth's own time-discretisation uncertainty. Reduced: the online kernel
-// (models::SapphireRiskModel over ThermalRomOnline) stepped at its own step (1 ms) with
+// (models::SapphireRiskModel over ThermalRomOnline) stepped at its own step (10 ms) with
 // the zone means, from the reduced steady state of the same gas-only input. Compared at
 // every output time: bore temperatures on the monitoring grid, through-wall ΔT at the wall
 // pairs, stresses at the critical points, and the risk index, whose FE counterpart is the
@@ -95,7 +95,8 @@ struct SapphireModelOptions {
   /// 20° × 8 mm); through-wall pairs and stress points at every wall_stride-th grid point.
   int grid_stride{4};
   int wall_stride{2};
-  ThermalRomOptions rom{};  ///< step 1 ms, error target 0.5 % (thermal_rom.hpp)
+  ThermalRomOptions rom{};  ///< step 10 ms, camera every 4 steps (40 ms), error target 0.5 %
+                            ///< (thermal_rom.hpp)
   /// T_ref of the reduced model = the mean bore temperature of the design point (the FE
   /// steady state of the gas side alone) instead of rom.reference_temp_K. The transform is
   /// exact at T_ref and its error grows with the distance: measured on the coarse optical

@@ -179,10 +179,23 @@ struct ThermalRomOptions {
   /// temperature (≈ 60 °C) and the alarm levels, not at the cold start. 75 °C.
   double reference_temp_K{348.15};
   double transform_exponent{0.5};  ///< p of V(T) above, 0 … 1
-  double step_s{1e-3};             ///< Δt of the discrete model (s), > 0
-  double error_target{0.005};      ///< step-response error (fraction of peak) the order
-                                   ///< must meet, > 0
-  double error_window_s{0.5};      ///< shortest test duration the error target covers (s)
+  /// Δt of the discrete model (s), > 0. The real-time loop needs it a whole number L of its
+  /// own step and spreads each model step's products over the L loop steps of the next
+  /// interval (models/cylinder_estimator.hpp), so the thermal outputs lag the friction by Δt.
+  /// 10 ms: the sapphire's time constants are seconds (heating-rate window 0.2 s, diffusion
+  /// over 1 mm ≈ 0.1 s). Measured on the optical engine (tests/bench/
+  /// bench_cylinder_estimator.cpp, 3 s of identical friction history): against 1 ms the
+  /// bore grid differs by < 1e-4 K (1.5 K rise) and the risk index by 1.4e-9, while the
+  /// thermal share of each 100 µs loop step falls from ≈ 5 to ≈ 0.5 µs (composed step
+  /// median 20.3–22.7 → 16.6–18.3 µs over three runs). The order chosen is the same at both
+  /// steps (200 on that engine's 72 × 60 × 4 mesh, 80 on test_thermal_rom's 12 × 10 × 3): the
+  /// error that sets it comes from the response over seconds, not from its first 10 ms; the
+  /// Kalman design sees Δt only through t_cam. Changing it: keep camera_period_steps · step_s
+  /// the camera's frame period (the gain is designed for that cadence).
+  double step_s{1e-2};
+  double error_target{0.005};  ///< step-response error (fraction of peak) the order
+                               ///< must meet, > 0
+  double error_window_s{0.5};  ///< shortest test duration the error target covers (s)
   std::vector<int> candidate_orders{20, 30, 40, 50, 60, 80, 100, 120, 160, 200};  ///< ascending
   /// Krylov shifts s (1/s), ≥ 0, distinct; 0 (the steady state) is always included.
   std::vector<double> krylov_shifts_per_s{0.0, 0.01, 0.03, 0.1,   0.3,  1.0,
@@ -205,8 +218,8 @@ struct ThermalRomOptions {
   double stress_drop_tolerance{1e-6};  ///< stress correction entries below this × the row's
                                        ///< largest are dropped
   // Kalman
-  int camera_period_steps{40};           ///< model steps between camera samples (≥ 1); 40 ms
-                                         ///< at Δt = 1 ms (a 25 Hz camera)
+  int camera_period_steps{4};            ///< model steps between camera samples (≥ 1); 40 ms
+                                         ///< at Δt = 10 ms (a 25 Hz camera)
   double camera_sigma_K{2.0};            ///< IR zone temperature noise, 1σ (K), > 0
   double flux_sigma_W_per_m2{1e4};       ///< zone flux error, 1σ (W/m²), > 0: ≈ 30 % of a
                                          ///< scuffing-level cycle-mean flux under the ring
