@@ -16,30 +16,49 @@ constexpr double kAttachedLimit = 1.0 - 1e-3;  // x₁/b beyond which no film is
 constexpr double kStarvedLimit = 1e-3;         // x₁/b above which the section is starved
 constexpr double kPinnedStiffness = 1e6;       // × F_R/h: a node held at its detachment limit
 constexpr double kBracketClosed = 1e-7;        // relative bracket width that locates a load jump
-constexpr double kFullResidual = 1e-1;       // |r|/target after which the next local evaluation is
-                                             // expected to converge: evaluated in full
 constexpr double kAcross = 1e-9;             // relative step past a located regime boundary
 constexpr double kOvershoot = 1.01;          // … and past the boundary tangent's estimate
-constexpr double kLinearBand = 1e-3;         // relative film change closed along an evaluation's
-                                             // tangent instead of evaluated again (solve_node)
-constexpr double kLinearBandStarved = 1e-5;  // the same on a starved film, whose friction
-                                             // and x₁ change steeply with h (solve_node)
+constexpr double kLinearBand = 1e-3;         // relative film change within which an evaluation
+                                             // is moved along its tangents instead of repeated …
+constexpr double kOutputBand = 1e-2;         // … if the outputs move along theirs by at most this
+                                             // (relative; x₁/b absolute): in_linear_band()
+constexpr float kCgResidual = 1e-2f;         // CG residual (relative) that ends the iterations
 
-// The section at film h0 + dh from its evaluation s at h0 (|dh| ≤ kLinearBand·h0): the loads
-// moved along their tangents, the rest held — first order in the film change (friction, x₁
-// and the film left change by ≲ kLinearBand relative over it).
+// The section at film h0 + dh from its evaluation s at h0, every quantity moved along its
+// tangent (first-order exact; in_linear_band() bounds what that leaves).
 ReducedSection extrapolated(const ReducedSection& s, double dh) noexcept {
   ReducedSection out = s;
   if (dh == 0.0) return out;
   out.load_asperity_N_per_m = std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
   out.load_hydro_N_per_m =
       std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0);
+  out.friction_viscous_N_per_m = std::max(s.friction_viscous_N_per_m + s.d_friction_d_h * dh, 0.0);
+  out.x1_over_b = std::clamp(s.x1_over_b + s.d_x1_d_h * dh, 0.0, 1.0);
+  out.film_left_m = std::max(s.film_left_m + s.d_film_left_d_h * dh, 0.0);
   return out;
 }
 
-// Whether film h lies within the linear band of an evaluation at h0.
-bool in_linear_band(double h, double h0) noexcept {
-  return h0 > 0.0 && std::abs(h - h0) <= kLinearBand * h0;
+// F_h + F_a of extrapolated(s, dh), without forming the rest.
+double extrapolated_load(const ReducedSection& s, double dh) noexcept {
+  return std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0) +
+         std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
+}
+
+// Whether film h is within the linear band of the evaluation s at h0: the film moves by at most
+// kLinearBand relative, and along their tangents friction and the film left by at most
+// kOutputBand of their values, x₁/b by at most kOutputBand. Moving s there is accurate to
+// second order, and where the step crosses a table cell's edge (a kink of the multilinear
+// tables) to a fraction of the change itself. On a starved film η changes ~10²× faster than h,
+// and the output gates are the ones that bind. (kOutputBand 10⁻³ instead: mean evaluations per
+// step over the benchmark's cycle 146.5 instead of 132.9 — the outputs' tangents then stop
+// steps the held outputs of before allowed.)
+[[gnu::always_inline]] inline bool in_linear_band(const ReducedSection& s, double h,
+                                                  double h0) noexcept {
+  const double dh = std::abs(h - h0);
+  return h0 > 0.0 && dh <= kLinearBand * h0 &&
+         std::abs(s.d_friction_d_h) * dh <= kOutputBand * s.friction_viscous_N_per_m &&
+         std::abs(s.d_film_left_d_h) * dh <= kOutputBand * s.film_left_m &&
+         std::abs(s.d_x1_d_h) * dh <= kOutputBand;
 }
 
 // A Newton step h → hn of the load balance that would cross a supply-regime boundary of the
@@ -74,6 +93,12 @@ double across_boundary(const ReducedSection& s, double h, double hn) noexcept {
 }
 
 bool finite_positive(double x) noexcept { return std::isfinite(x) && x > 0.0; }
+
+// The thinnest film of the hydrodynamic branch (just above σ), and where a local solve starts.
+double film_floor(double sigma) noexcept { return sigma * (1.0 + 1e-6); }
+double start_film(double h_start, double sigma) noexcept {
+  return std::clamp(std::isfinite(h_start) ? h_start : 2.0 * sigma, film_floor(sigma), kMaxFilm_m);
+}
 
 // The first problem of a face table, or empty.
 std::string check_face(const FaceTableView& f, const char* name) {
@@ -152,6 +177,16 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
   require(finite_positive(tables_.curvature_per_m), "tables.curvature_per_m must be > 0");
   if (error_.empty()) error_ = check_face(tables_.upstroke, "tables.upstroke");
   if (error_.empty()) error_ = check_face(tables_.downstroke, "tables.downstroke");
+  if (error_.empty()) {  // the axes' divisions once, here, instead of per lookup
+    AxisView* axes[8] = {&tables_.upstroke.film,   &tables_.upstroke.supply,
+                         &tables_.upstroke.gas,    &tables_.upstroke.squeeze,
+                         &tables_.downstroke.film, &tables_.downstroke.supply,
+                         &tables_.downstroke.gas,  &tables_.downstroke.squeeze};
+    for (int k = 0; k < 8; ++k) {
+      inv_width_[k] = inverse_widths(*axes[k]);
+      axes[k]->inv_width = inv_width_[k];
+    }
+  }
   for (const UniformTableView* t : {&tables_.asperity, &tables_.viscosity, &tables_.evaporation}) {
     require(t->values.size() >= 2 && finite_positive(t->dx), "a 1-D table is empty or unordered");
     for (const double v : t->values)
@@ -231,7 +266,6 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   visc_oor_.assign(static_cast<std::size_t>(n_), 0);
   visc_T_.assign(n, std::numeric_limits<double>::quiet_NaN());  // never equal: first lookup
   visc_mu_.assign(n, 0.0);
-  last_full_.assign(static_cast<std::size_t>(n_), 0);
   for (auto* v :
        {&reaction_, &h_, &h_prev_, &h_older_, &h_pred_, &target_, &k_, &d_, &f_l_, &f_hyd_, &f_asp_,
         &fric_, &power_, &film_left_, &supply_, &x1_, &wear_rate_, &deposit_, &ring_wear_}) {
@@ -380,36 +414,36 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // (measured over the benchmark's cycle; now ≤ 8). Bisection remains the fallback when a step
 // leaves the bracket.
 //
-// The last Newton step is not evaluated when it is small: a residual whose step moves the
-// film by at most kLinearBand (relative) is closed along the evaluation's tangent (the film
-// error that leaves is second order, ~kLinearBand² relative times the load curve's
-// curvature) — 10⁻⁵ on a starved film, whose friction and x₁ change steeply with h, and
-// never across a regime boundary. The evaluation the film rests on stays in last_/last_h_ for the
-// coupling and the outputs, which extrapolate from it the same way (extrapolated()); it
-// carries the friction/x₁/film-left quantities (last_full_) where the solve expected to
-// converge there — the first evaluation always, later ones after a residual below
-// kFullResidual — otherwise the caller evaluates the section in full at the film. The loads
-// are the same either way.
-double RingEstimator::solve_node(int i, double target, double h_start, bool& converged) noexcept {
+// The last Newton step is not evaluated when it is small: a step within the evaluation's
+// linear band (in_linear_band(): the film by ≤ kLinearBand relative, the outputs along their
+// tangents by ≤ kOutputBand) is closed along the tangents (the error that leaves is second
+// order), never across a regime boundary. The evaluation the film rests on stays in
+// last_/last_h_ for the coupling and the outputs, which extrapolate from it the same way
+// (extrapolated()). Before the outputs moved with their tangents (they were held), a starved
+// film closed only within 10⁻⁵: over the benchmark's cycle the mean evaluations per step fall
+// 151 → 133, the starved upstroke's 2–3 per node to 1–2 (tests: the estimator's accuracy is
+// unchanged or better, RingEstimatorAccuracy).
+double RingEstimator::solve_node(int i, double target, double h_start, bool& converged,
+                                 bool first_evaluated) noexcept {
   const RingTablesView& t = m_.tables_;
   const NodeConditions& c = cond_[i];
   const double sigma = t.sigma_m;
   const double tol = m_.settings_.tolerance * target;
-  const double h_floor = sigma * (1.0 + 1e-6);
+  const double h_floor = film_floor(sigma);
   const int max_it = m_.settings_.max_local_iterations;
   converged = false;
   limit_[i] = 0;
-  double h = std::clamp(std::isfinite(h_start) ? h_start : 2.0 * sigma, h_floor, kMaxFilm_m);
+  double h = first_evaluated ? last_h_[i] : start_film(h_start, sigma);
   double lo = -1.0, hi = -1.0;  // thinner film with surplus load, thicker with deficit
   ReducedSection s_lo{};        // the evaluation at lo (a node at its limit keeps it)
-  bool s_lo_full = false, full = true;
   bool asperity_branch = false;
   for (int it = 0; it < max_it; ++it) {
-    const ReducedSection s = reduced_section(t, c, h, full);
+    if (it > 0 || !first_evaluated) {
+      last_[i] = reduced_section(t, c, h);  // kept for the outputs when the film stays
+      last_h_[i] = h;
+    }
+    const ReducedSection& s = last_[i];
     ++evaluations_;
-    last_[i] = s;  // kept for the outputs when the film does not move again
-    last_h_[i] = h;
-    last_full_[i] = full ? 1 : 0;
     const double r = s.load_hydro_N_per_m + s.load_asperity_N_per_m - target;
     k_[i] = -s.d_load_d_h;
     if (std::abs(r) <= tol) {
@@ -419,7 +453,6 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
     if (r > 0.0) {
       lo = h;
       s_lo = s;
-      s_lo_full = full;
       if (h >= kMaxFilm_m) return h;  // lift-off: carries more than F_R even at kMaxFilm_m
     } else {
       hi = h;
@@ -430,11 +463,9 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
     }
     const bool slope = s.d_load_d_h < 0.0 && std::isfinite(s.d_load_d_h);
     const bool bracketed = lo > 0.0 && hi > 0.0;
-    if (slope && full) {  // a small last step: closed along the tangent, not evaluated
-      const double dh = -r / s.d_load_d_h;
-      const double hn = h + dh;
-      const double band = s.supply_limited && s.supply_w > 1.0 ? kLinearBandStarved : kLinearBand;
-      if (std::abs(dh) <= band * h && hn > h_floor && hn < kMaxFilm_m &&
+    if (slope) {  // a small last step: closed along the tangents, not evaluated
+      const double hn = h - r / s.d_load_d_h;
+      if (in_linear_band(s, hn, h) && hn > h_floor && hn < kMaxFilm_m &&
           (!bracketed || (hn > lo && hn < hi)) && across_boundary(s, h, hn) == hn) {
         converged = true;
         return hn;
@@ -453,10 +484,8 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
       limit_[i] = 1;
       last_[i] = s_lo;  // the attached side's evaluation, not the last (detached) one
       last_h_[i] = lo;
-      last_full_[i] = s_lo_full ? 1 : 0;
       return lo;
     }
-    full = std::abs(r) <= kFullResidual * target;
     h = hn;
   }
   if (!asperity_branch) return h;
@@ -590,10 +619,17 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // per step with the face tree in double, 0.36 in single precision, ring_tables.cpp). It has
   // no restoring term of its own: the coupled iterations keep |G| within the tolerance
   // (max_coupling_iterations ≥ 1), so R stays within it of S(h_prev − d).
+  // Every node's first evaluation (at its predicted film) in one pass, then the solves from
+  // them: the independent evaluations back to back overlap in the pipeline better than with a
+  // Newton's branches between them (uncoupled step median 10.71 → 10.55 µs, bench).
+  for (int i = 0; i < n_; ++i) {
+    last_h_[i] = start_film(h_pred_[i], t.sigma_m);
+    last_[i] = reduced_section(t, cond_[i], last_h_[i]);
+  }
   for (int i = 0; i < n_; ++i) {
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
     bool conv = false;
-    h_[i] = solve_node(i, target_[i], h_pred_[i], conv);
+    h_[i] = solve_node(i, target_[i], h_pred_[i], conv, true);
     all_converged = all_converged && conv;
   }
   // (b) coupled Newton on G(h) = F_L(h) − F_R − S(h − d) = 0, globalised: a step is taken
@@ -610,15 +646,13 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         // The node's last evaluation (every node is evaluated in (a) this step, so it is
         // this step's): extrapolated along its tangent within the linear band, else a new
         // evaluation at the trial film.
-        if (!in_linear_band(hh[i], last_h_[i])) {
-          last_[i] = reduced_section(t, cond_[i], hh[i], true);
+        if (!in_linear_band(last_[i], hh[i], last_h_[i])) {
+          last_[i] = reduced_section(t, cond_[i], hh[i]);
           last_h_[i] = hh[i];
-          last_full_[i] = 1;
           ++evaluations_;
         }
-        const ReducedSection s = extrapolated(last_[i], hh[i] - last_h_[i]);
-        f_l_[i] = s.load_hydro_N_per_m + s.load_asperity_N_per_m;
-        k_[i] = std::max(-s.d_load_d_h, kStiffnessFloor * scale / hh[i]);
+        f_l_[i] = extrapolated_load(last_[i], hh[i] - last_h_[i]);
+        k_[i] = std::max(-last_[i].d_load_d_h, kStiffnessFloor * scale / hh[i]);
         tmp_[i] = hh[i] - d_[i];
       }
       y_.noalias() = m_.stiff_ * tmp_;
@@ -657,6 +691,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       for (int i = 0; i < n_; ++i) zf_[i] = static_cast<float>(r_[i]);  // CG residual
       precondition(zf_, pf_);
       float rz = zf_.dot(pf_);
+      const float r0_sq = zf_.squaredNorm();
       yf_ = pf_;  // search direction
       for (int cg = 0; cg < set.cg_iterations; ++cg) {
         tf_.noalias() = m_.stiff_f_ * yf_;
@@ -667,6 +702,9 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         dhf_ += a * yf_;
         if (cg + 1 == set.cg_iterations) break;
         zf_ -= a * tf_;
+        // Solved to the accuracy two iterations give (~10⁻²) already: the preconditioner is
+        // exact for a uniform film stiffness, and a near-uniform ring needs no second one.
+        if (zf_.squaredNorm() <= kCgResidual * kCgResidual * r0_sq) break;
         precondition(zf_, pf_);
         const float rz_new = zf_.dot(pf_);
         yf_ = pf_ + (rz_new / rz) * yf_;
@@ -712,10 +750,11 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   const double z_top = geo.bore_z_top_m;
   const double thr = t.regime_share;
   total_power_ = 0.0;
+  const double arc_m = kTwoPi * 0.5 * geo.bore_m / n_;  // bore circumference per node
   for (int i = 0; i < n_; ++i) {
-    ReducedSection s = last_full_[i] != 0 && in_linear_band(h_[i], last_h_[i])
+    ReducedSection s = in_linear_band(last_[i], h_[i], last_h_[i])
                            ? extrapolated(last_[i], h_[i] - last_h_[i])
-                           : reduced_section(t, cond_[i], h_[i], true);
+                           : reduced_section(t, cond_[i], h_[i]);
     if (limit_[i] != 0 && s.load_hydro_N_per_m > 0.0) {
       const double want = (set.coupled ? f_r + y_[i] : f_r) - s.load_asperity_N_per_m;
       s.load_hydro_N_per_m = std::clamp(want, 0.0, s.load_hydro_N_per_m);
@@ -725,7 +764,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     f_asp_[i] = s.load_asperity_N_per_m;
     fric_[i] = s.friction_viscous_N_per_m + t.boundary_friction * s.load_asperity_N_per_m;
     power_[i] = fric_[i] * u;
-    total_power_ += power_[i] * kTwoPi * 0.5 * geo.bore_m / n_;
+    total_power_ += power_[i] * arc_m;
     film_left_[i] = s.film_left_m;
     x1_[i] = s.x1_over_b;
     // Regime (§3.4), as the section classifies it.

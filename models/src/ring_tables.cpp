@@ -17,7 +17,7 @@ AxisView axis(const std::vector<double>& v, const char* name, const char* unit) 
       uniform = std::abs(v[i] - (v.front() + d * static_cast<double>(i))) <= 1e-12 * std::abs(d);
     }
   }
-  return {std::span<const double>(v), uniform, name, unit};
+  return {std::span<const double>(v), uniform, name, unit, {}};
 }
 
 FaceTableView face_view(const RingTables::Face& f) noexcept {
@@ -38,14 +38,14 @@ struct Cell {
   double dw;
 };
 
-inline Cell locate(const AxisView& a, double x) noexcept {
+[[gnu::always_inline]] inline Cell locate(const AxisView& a, double x) noexcept {
   const int n = static_cast<int>(a.nodes.size());
   if (n < 2) return {0, 0.0, 0.0};
   const double* v = a.nodes.data();
   if (!(x > v[0])) return {0, 0.0, 0.0};  // also NaN → clamped low
   if (!(x < v[n - 1])) return {n - 2, 1.0, 0.0};
-  if (a.uniform) {  // one division: the cell width is the axis's
-    const double inv = (n - 1) / (v[n - 1] - v[0]);
+  if (a.uniform) {  // one division (or none, inverse_widths()): the cell width is the axis's
+    const double inv = a.inv_width.empty() ? (n - 1) / (v[n - 1] - v[0]) : a.inv_width[0];
     const int i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
     return {i, (x - v[i]) * inv, inv};
   }
@@ -64,11 +64,21 @@ inline Cell locate(const AxisView& a, double x) noexcept {
   }
   int i = static_cast<int>(count[0] + count[1]);
   for (; k < n - 1; ++k) i += v[k] <= x ? 1 : 0;
-  const double inv_d = 1.0 / (v[i + 1] - v[i]);
+  const double inv_d = a.inv_width.empty() ? 1.0 / (v[i + 1] - v[i]) : a.inv_width[i];
   return {i, (x - v[i]) * inv_d, inv_d};
 }
 
 }  // namespace
+
+std::vector<double> inverse_widths(const AxisView& a) {
+  const std::size_t n = a.nodes.size();
+  if (n < 2) return {};
+  const double* v = a.nodes.data();
+  if (a.uniform) return {static_cast<double>(n - 1) / (v[n - 1] - v[0])};  // as locate()
+  std::vector<double> inv(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) inv[i] = 1.0 / (v[i + 1] - v[i]);
+  return inv;
+}
 
 RingTablesView RingTables::view() const noexcept {
   RingTablesView v;
@@ -229,13 +239,15 @@ FaceSample face_at(const FaceTableView& t, const Cell& cx, const Cell& cr, const
   const Quad q = q2[0] + wx * dx;
   const Quad ds = ds2[0] + wx * (ds2[1] - ds2[0]);
   const Quad dg = dg2[0] + wx * (dg2[1] - dg2[0]);
+  const Quad dr = dr2[0] + wx * (dr2[1] - dr2[0]);
   FaceSample out;
-  for (std::size_t i = 0; i < kq; ++i) out.q[i] = q[i];
-  out.d_load_dS = static_cast<double>(ds[kLoad]) * cs.dw;
-  out.d_load_dG = static_cast<double>(dg[kLoad]) * cg.dw;
-  out.d_load_deta =
-      static_cast<double>(dr2[0][kLoad] + wx * (dr2[1][kLoad] - dr2[0][kLoad])) * cr.dw;
-  out.d_load_dX = static_cast<double>(dx[kLoad]) * cx.dw;
+  for (std::size_t i = 0; i < kq; ++i) {
+    out.q[i] = q[i];
+    out.d_dS[i] = static_cast<double>(ds[i]) * cs.dw;
+    out.d_dG[i] = static_cast<double>(dg[i]) * cg.dw;
+    out.d_deta[i] = static_cast<double>(dr[i]) * cr.dw;
+    out.d_dX[i] = static_cast<double>(dx[i]) * cx.dw;
+  }
   return out;
 }
 
@@ -345,8 +357,8 @@ TableValue asperity_load(const RingTablesView& t, double h_m) noexcept {
   return out;
 }
 
-ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c, double h_m,
-                               bool full) noexcept {
+ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
+                               double h_m) noexcept {
   ReducedSection out;
   const TableValue asp = asperity_load(t, h_m);
   out.load_asperity_N_per_m = asp.value;
@@ -452,20 +464,33 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   const Cell cr = locate(face.supply, eta);
   const FaceSample fs = face_at(face, cx, cr, cg, cs_cell);
   out.out_of_range = !(X >= face.film.nodes.front() && X <= face.film.nodes.back());
+  // d q/dh of each face quantity along the coordinates' h-derivatives.
+  double dq[kFaceQuantities];
+  for (std::size_t k = 0; k < kFaceQuantities; ++k) {
+    dq[k] = fs.d_dX[k] * dX + fs.d_deta[k] * deta + fs.d_dG[k] * dG + fs.d_dS[k] * dS;
+  }
   const double f = fs.q[kLoad];
   out.load_hydro_N_per_m = n_src * f;
   double d_hydro = 0.0;
   if (n_src > 0.0) {
-    d_hydro = dn * f + n_src * (fs.d_load_dX * dX + fs.d_load_deta * deta + fs.d_load_dG * dG +
-                                fs.d_load_dS * dS);
+    d_hydro = dn * f + n_src * dq[kLoad];
   } else {
     d_hydro = -std::abs(dcs) * f;  // approach side of the kink, N = −c
   }
   out.d_load_d_h += d_hydro;
-  if (!full) return out;
-  out.friction_viscous_N_per_m = u > 0.0 ? n_src * fs.q[kFriction] : 0.0;
+  if (u > 0.0) {
+    out.friction_viscous_N_per_m = n_src * fs.q[kFriction];
+    out.d_friction_d_h = n_src > 0.0 ? dn * fs.q[kFriction] + n_src * dq[kFriction] : 0.0;
+  }
   out.x1_over_b = std::clamp(fs.q[kAttach], 0.0, 1.0);
-  out.film_left_m = a > 0.0 ? std::max(fs.q[kFilmLeft], 0.0) * h_m * n_src / a : 0.0;
+  out.d_x1_d_h = fs.q[kAttach] > 0.0 && fs.q[kAttach] < 1.0 ? dq[kAttach] : 0.0;
+  if (a > 0.0 && fs.q[kFilmLeft] > 0.0) {  // film_left = f_q·L, L = h·N/a
+    const double inv_a = 1.0 / a;
+    const double l = h_m * n_src * inv_a;
+    const double dl = (n_src + h_m * dn) * inv_a - l * da * inv_a;
+    out.film_left_m = fs.q[kFilmLeft] * l;
+    out.d_film_left_d_h = dq[kFilmLeft] * l + fs.q[kFilmLeft] * dl;
+  }
   return out;
 }
 

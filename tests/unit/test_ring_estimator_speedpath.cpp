@@ -1,6 +1,6 @@
-// The reduced ring estimator's fast paths (issue 6, speed): the load-only section evaluation
-// (reduced_section with full = false, the local Newton iterations' evaluation) gives exactly
-// the loads of the full one; the supply-regime boundary functions the local solve steps onto
+// The reduced ring estimator's fast paths (issue 6, speed): the section's output derivatives,
+// along which the estimator moves an evaluation instead of repeating it, agree with finite
+// differences; the supply-regime boundary functions the local solve steps onto
 // (w = 1/ψ and ψ_det) carry derivatives that agree with finite differences; a cycle needs few
 // section evaluations per node, on its starved upstrokes too; and the per-node viscosity
 // lookup follows a film temperature that changes between steps. Conditions as the
@@ -68,23 +68,75 @@ void sweep(std::initializer_list<double> velocities, std::initializer_list<doubl
   }
 }
 
-TEST(RingEstimatorSpeedPath, LoadOnlySectionEqualsTheFullOnesLoads) {
+// The estimator moves a section evaluation along its tangents instead of evaluating again
+// (ring_estimator.cpp extrapolated(): the loads, friction, x₁ and the film left): the
+// h-derivatives reduced_section reports must be those of the values it reports. Checked
+// against finite differences (10⁻³ (h − σ), a step of 10⁻³ in the film coordinate X: the face
+// values are single precision) over flooded, starved and detached films on both
+// strokes; the tables are multilinear, so a difference that straddles a cell edge differs —
+// at most a few per cent of the points may. A clamped output (x₁ at 0 or 1, no film left)
+// must report a zero derivative.
+TEST(RingEstimatorSpeedPath, OutputDerivativesMatchFiniteDifferences) {
   const m::RingTablesView t = rig().tables.view();
-  int detached = 0, attached = 0;
+  struct Output {
+    const char* name;
+    double m::ReducedSection::*value;
+    double m::ReducedSection::*derivative;
+    int checked = 0, bad = 0;
+  };
+  Output outputs[] = {
+      {"load", nullptr, &m::ReducedSection::d_load_d_h},
+      {"asperity", &m::ReducedSection::load_asperity_N_per_m, &m::ReducedSection::d_asperity_d_h},
+      {"friction", &m::ReducedSection::friction_viscous_N_per_m,
+       &m::ReducedSection::d_friction_d_h},
+      {"x1", &m::ReducedSection::x1_over_b, &m::ReducedSection::d_x1_d_h},
+      {"film left", &m::ReducedSection::film_left_m, &m::ReducedSection::d_film_left_d_h},
+  };
+  int clamped_x1 = 0, starved = 0;
   sweep({-6.0, -1.5, -0.3, -0.05, 0.05, 1.5, 6.0}, {0.05e-6, 0.3e-6, 1.0e-6},
         [&](const m::NodeConditions& c, double h) {
-          const m::ReducedSection full = m::reduced_section(t, c, h, true);
-          const m::ReducedSection load = m::reduced_section(t, c, h, false);
-          ASSERT_EQ(full.load_hydro_N_per_m, load.load_hydro_N_per_m)
-              << c.ring_velocity_m_per_s << " " << h;
-          ASSERT_EQ(full.load_asperity_N_per_m, load.load_asperity_N_per_m);
-          ASSERT_EQ(full.d_load_d_h, load.d_load_d_h) << c.ring_velocity_m_per_s << " " << h;
-          ASSERT_EQ(full.detached, load.detached);
-          ASSERT_EQ(full.out_of_range, load.out_of_range);
-          (full.detached ? detached : attached) += 1;
+          // Not within 5 % of σ: there the face values (single precision) change over a step
+          // by little more than their rounding (the face test checks the partials themselves).
+          if (h < 1.05 * t.sigma_m) return;
+          const double dh = 1e-3 * (h - t.sigma_m);  // X = ln(h/σ − 1) moves by 10⁻³
+          const m::ReducedSection s = m::reduced_section(t, c, h);
+          const m::ReducedSection lo = m::reduced_section(t, c, h - dh);
+          const m::ReducedSection hi = m::reduced_section(t, c, h + dh);
+          if (s.detached || lo.detached || hi.detached) return;  // the jump itself
+          if (s.supply_limited && s.supply_w > 1.0) ++starved;
+          if (s.x1_over_b == 0.0 || s.x1_over_b == 1.0) {
+            ++clamped_x1;
+            ASSERT_EQ(s.d_x1_d_h, 0.0) << c.ring_velocity_m_per_s << " " << h;
+          }
+          for (Output& o : outputs) {
+            auto value = [&](const m::ReducedSection& r) {
+              return o.value ? r.*o.value : r.load_hydro_N_per_m + r.load_asperity_N_per_m;
+            };
+            // The central difference, or a one-sided one where a cell edge or the squeeze kink
+            // inside one of the two intervals spoils that one (and the central). 1 % of the larger magnitude, or 2·10⁻² in
+            // d ln(value)/d ln h: over the estimator's 10⁻³ h band, 2·10⁻⁵ of the value. (The
+            // film left's derivative is often a near-cancellation of f_q' L and f_q L', each
+            // ~50× the sum, and single-precision face values make the difference that noisy.)
+            const double d = s.*o.derivative;
+            auto agrees = [&](double fd) {
+              return std::abs(d - fd) <=
+                     1e-2 * std::max(std::abs(d), std::abs(fd)) + 2e-2 * std::abs(value(s)) / h;
+            };
+            ++o.checked;
+            if (!agrees((value(hi) - value(lo)) / (2.0 * dh)) &&
+                !agrees((value(hi) - value(s)) / dh) && !agrees((value(s) - value(lo)) / dh)) {
+              ++o.bad;
+            }
+          }
         });
-  EXPECT_GT(detached, 0);  // the sweep reaches the detachment limit …
-  EXPECT_GT(attached, 0);  // … and the attached films
+  EXPECT_GT(starved, 100);    // the sweep reaches starved films …
+  EXPECT_GT(clamped_x1, 100);  // … and flooded ones (x₁ = 0)
+  for (const Output& o : outputs) {
+    std::printf("%-9s derivative vs finite differences: %d of %d points differ\n", o.name,
+                o.bad, o.checked);
+    ASSERT_GT(o.checked, 1000) << o.name;
+    EXPECT_LE(o.bad, o.checked / 50) << o.name << ": " << o.bad << " of " << o.checked;
+  }
 }
 
 // The local solve steps onto the flooded→starved boundary w = 1 and the detachment boundary
@@ -101,8 +153,8 @@ TEST(RingEstimatorSpeedPath, SupplyBoundaryDerivativesMatchFiniteDifferences) {
   sweep({-6.0, -1.5, -0.3, -0.05}, {1e-12, 0.05e-6, 0.3e-6, 1.0e-6},
         [&](const m::NodeConditions& c, double h) {
           const double dh = 1e-7 * h;
-          const m::ReducedSection a = m::reduced_section(t, c, h, false);
-          const m::ReducedSection b = m::reduced_section(t, c, h + dh, false);
+          const m::ReducedSection a = m::reduced_section(t, c, h);
+          const m::ReducedSection b = m::reduced_section(t, c, h + dh);
           if (!a.supply_limited || !b.supply_limited) return;
           const double w = a.supply_w;
           regions[w <= 1.0 ? 0 : (a.detached ? 2 : 1)] += 1;
@@ -174,7 +226,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   EXPECT_LE(per_node.back(), 12.0);
   // The local balances carry the load each node carried at the end of the last step; the ring's
   // stiff bending modes then leave a coupled residual that grows only with the films' drift and
-  // the local residuals: 0.36 coupled iterations per step (cycles 4–7). With S(h − d) of the
+  // the local residuals: 0.34 coupled iterations per step (cycles 4–7). With S(h − d) of the
   // local films instead (their stiff-mode error fed back, ×~250 a step) every other step
   // needed one: 0.47.
   const double its = static_cast<double>(coupled_iterations) / (4.0 * steps);

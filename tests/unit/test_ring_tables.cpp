@@ -236,7 +236,8 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
       const m::FaceSample s = m::sample_face(*f, x[0], x[1], x[2], x[3]);
       // Relative to the cell's value scale: the largest |corner value| of the quantity. On a
       // one-node axis the upper corner is the node itself, with weight w = 0 (and ∂w = 0).
-      double q_ref[m::kFaceQuantities] = {}, d_ref[4] = {}, scale[m::kFaceQuantities] = {};
+      constexpr int kq = static_cast<int>(m::kFaceQuantities);
+      double q_ref[kq] = {}, d_ref[kq][4] = {}, scale[kq] = {};
       for (int c = 0; c < 16; ++c) {
         std::size_t i[4];
         double weight = 1.0, dweight[4] = {1.0, 1.0, 1.0, 1.0};
@@ -249,14 +250,13 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
             dweight[b] *= b == a ? (upper ? inv_width[a] : -inv_width[a]) : wa;
           }
         }
-        for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q)
+        for (int q = 0; q < kq; ++q) {
           q_ref[q] += weight * value(i, q);
-        for (int b = 0; b < 4; ++b) d_ref[b] += dweight[b] * value(i, m::kLoad);
-        for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q) {
+          for (int b = 0; b < 4; ++b) d_ref[q][b] += dweight[b] * value(i, q);
           scale[q] = std::max(scale[q], std::abs(value(i, q)));
         }
       }
-      for (int q = 0; q < static_cast<int>(m::kFaceQuantities); ++q) {
+      for (int q = 0; q < kq; ++q) {
         if (scale[q] > 0.0) worst_q = std::max(worst_q, std::abs(s.q[q] - q_ref[q]) / scale[q]);
       }
       // The load against its own value, where it is not a near-cancellation of its corners:
@@ -265,18 +265,20 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
         worst_load = std::max(
             worst_load, std::abs(s.q[m::kLoad] - q_ref[m::kLoad]) / std::abs(q_ref[m::kLoad]));
       }
-      const double d_got[4] = {s.d_load_dX, s.d_load_deta, s.d_load_dG, s.d_load_dS};
-      for (int b = 0; b < 4 && !at_node; ++b) {             // at a node the partials are one-sided
-        if (scale[m::kLoad] > 0.0 && inv_width[b] > 0.0) {  // not along a one-node axis
-          worst_d =
-              std::max(worst_d, std::abs(d_got[b] - d_ref[b]) / (scale[m::kLoad] * inv_width[b]));
+      for (int q = 0; q < kq && !at_node; ++q) {  // at a node the partials are one-sided
+        const double d_got[4] = {s.d_dX[q], s.d_deta[q], s.d_dG[q], s.d_dS[q]};
+        for (int b = 0; b < 4; ++b) {
+          if (scale[q] > 0.0 && inv_width[b] > 0.0) {  // not along a one-node axis
+            worst_d =
+                std::max(worst_d, std::abs(d_got[b] - d_ref[q][b]) / (scale[q] * inv_width[b]));
+          }
         }
       }
       ++samples;
     }
   }
   std::printf(
-      "face sample vs the corner sum (%d samples): values %.2e, load partials %.2e "
+      "face sample vs the corner sum (%d samples): values %.2e, partials %.2e "
       "(relative to the cell's largest value); load %.2e of its own value\n",
       samples, worst_q, worst_d, worst_load);
   EXPECT_LE(worst_q, 1e-6);

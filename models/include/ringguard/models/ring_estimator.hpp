@@ -29,21 +29,21 @@
 //     supply-regime boundary (the flooded→starved kink ψ = 1, the detachment jump ψ = ψ_det) stops
 //     just across it, the boundary located on its own smooth function (w = 1/ψ, √(ψ_det·w)) — the
 //     load curve's slope on one side says nothing about the other, and a bisection over the band
-//     where the flooded intake vanishes took ~22 evaluations; a last step that moves the film by ≤
-//     10⁻³ (relative; 10⁻⁵ on a starved film) is closed along the evaluation's tangent instead of
-//     evaluated (second-order film error), then (b) coupled Newton iterations on (*) with Jacobian
+//     where the flooded intake vanishes took ~22 evaluations; a last step within the evaluation's
+//     linear band (the film moves by ≤ 10⁻³ relative, friction and the film left along their
+//     tangents by ≤ 10⁻² of their values, x₁/b by ≤ 10⁻²) is closed along the tangents instead
+//     of evaluated (second-order error), then (b) coupled Newton iterations on (*) with Jacobian
 //     −(K + S), K = diag(−dF_L/dh), solved by preconditioned conjugate gradients (single precision:
 //     the CG only chooses the direction, the merit is double) with the modal preconditioner V
 //     diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform film
-//     stiffness, and a backtracking line search on max|G_i|/F_R. Cost per coupled iteration: N
-//     section evaluations and one S·x per trial, per CG iteration one S·x and two V products (N²
-//     each). Nodes at a detachment limit are held there (any load in the jump is an equilibrium, as
-//     in the section). Local evaluations that are not expected to be the last carry only the loads
-//     (reduced_section `full` = false: the outputs friction, x₁ and film left are not formed); a
-//     coupled trial film within 10⁻³ of the node's last evaluation moves that evaluation's loads
-//     along their tangents instead of evaluating again; the outputs take the full section at the
-//     films (or the last full evaluation so moved: friction, x₁ and film left held, ≲ 10⁻³
-//     relative);
+//     stiffness, and a backtracking line search on max|G_i|/F_R. The CG stops once its residual
+//     falls to 10⁻² of the first (the accuracy two iterations give; a near-uniform ring needs one).
+//     Cost per coupled iteration: N section evaluations and one S·x per trial, per CG iteration
+//     one S·x and two V products (N² each). Nodes at a detachment limit are held there (any load
+//     in the jump is an equilibrium, as in the section). A coupled trial film within the linear
+//     band of the node's last evaluation moves that evaluation along its tangents instead of
+//     evaluating again, and so do the outputs at the films (reduced_section reports every
+//     output with its h-derivative);
 //  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.
@@ -160,10 +160,15 @@ class RingEstimatorModel {
   /// (the offline helpers turn it into an exception). The views must outlive the model.
   RingEstimatorModel(const RingTablesView& tables, const RingEstimatorDataView& data,
                      const RingEstimatorSettings& settings = {});
+  // tables() points into the model's own inverse axis widths: neither copied nor moved.
+  RingEstimatorModel(const RingEstimatorModel&) = delete;
+  RingEstimatorModel& operator=(const RingEstimatorModel&) = delete;
 
   [[nodiscard]] bool ok() const noexcept { return error_.empty(); }
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
+  /// The tables the estimator samples: the views it was given, the face axes carrying their
+  /// inverse widths (ring_tables.hpp AxisView::inv_width; the same samples, fewer divisions).
   [[nodiscard]] const RingTablesView& tables() const noexcept { return tables_; }
   [[nodiscard]] const RingEstimatorGeometry& geometry() const noexcept { return geo_; }
   [[nodiscard]] const RingEstimatorSettings& settings() const noexcept { return settings_; }
@@ -174,7 +179,8 @@ class RingEstimatorModel {
 
  private:
   friend class RingEstimator;
-  RingTablesView tables_;
+  RingTablesView tables_;  // the caller's views, the face axes with inv_width_ added
+  std::vector<double> inv_width_[8];  // AxisView::inv_width of the two faces' four axes
   RingEstimatorGeometry geo_;
   RingEstimatorSettings settings_;
   std::span<const double> dry_fit_, distortion_;
@@ -240,7 +246,9 @@ class RingEstimator {
   [[nodiscard]] double time_s() const noexcept { return time_s_; }
 
  private:
-  double solve_node(int i, double target, double h_start, bool& converged) noexcept;
+  // first_evaluated: last_[i] holds the evaluation at the start film, last_h_[i].
+  double solve_node(int i, double target, double h_start, bool& converged,
+                    bool first_evaluated = false) noexcept;
   double film_now(std::size_t cell) const noexcept;
   void move_ring(double z_new) noexcept;
   double cell_supply(int i) const noexcept;
@@ -261,7 +269,6 @@ class RingEstimator {
   std::vector<double> f_hyd_, f_asp_, fric_, power_, film_left_, supply_, x1_, wear_rate_;
   std::vector<Regime> regime_;
   std::vector<std::uint8_t> limit_;       // node at its detachment limit (solve_node)
-  std::vector<std::uint8_t> last_full_;   // last_ holds the full section (not the loads only)
   std::vector<double> visc_T_, visc_mu_;  // viscosity lookup per node: temperature → μ …
   std::vector<std::uint8_t> visc_oor_;    // … and its out-of-range flag
   std::vector<double> deposit_;           // film to deposit at the next move (downstroke only)

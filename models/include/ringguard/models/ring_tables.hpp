@@ -94,7 +94,16 @@ struct AxisView {
   bool uniform{false};            ///< nodes equally spaced (lookup by division)
   const char* name{""};           ///< e.g. "ln(h/sigma-1)"
   const char* unit{""};           ///< "1" for dimensionless
+  /// Optional, the lookup's divisions done beforehand (with_inverse_widths()): per cell
+  /// 1/(nodes[i+1] − nodes[i]), or for a uniform axis the one value (n − 1)/(last − first).
+  /// The same quotients locate() otherwise forms per lookup, so the cells, weights and their
+  /// derivatives are bit-identical either way; empty: locate() divides.
+  std::span<const double> inv_width;
 };
+
+/// The inverse widths of `a` (AxisView::inv_width), for a caller that keeps them as long as
+/// the view: n − 1 values, or one for a uniform axis; empty for an axis of < 2 nodes.
+[[nodiscard]] std::vector<double> inverse_widths(const AxisView& a);
 
 /// One ring face (the face's leading edge: upstroke = top edge leads, downstroke = bottom).
 struct FaceTableView {
@@ -164,10 +173,11 @@ struct RingTables {
 [[nodiscard]] std::vector<double> cubic_nodes(int k_max);         ///< K+1 nodes on [0, 1]
 [[nodiscard]] std::vector<double> signed_cubic_nodes(int j_max);  ///< 2J+1 nodes on [−1, 1]
 
-/// Interpolated face quantities at one point with the partial derivatives of f_load.
+/// Interpolated face quantities at one point with their partial derivatives.
 struct FaceSample {
   std::array<double, kFaceQuantities> q{};  ///< f_load, f_fric, f_x1, f_q
-  double d_load_dX{0.0}, d_load_deta{0.0}, d_load_dG{0.0}, d_load_dS{0.0};
+  /// ∂q/∂X, ∂q/∂η, ∂q/∂G, ∂q/∂Ŝ per quantity (0 along a clamped axis)
+  std::array<double, kFaceQuantities> d_dX{}, d_deta{}, d_dG{}, d_dS{};
   bool out_of_range{false};  ///< X outside its axis (held, see the policy)
 };
 
@@ -219,6 +229,10 @@ struct ReducedSection {
   double friction_viscous_N_per_m{0.0};
   double x1_over_b{0.0};
   double film_left_m{0.0};
+  /// d/dh of friction_viscous_N_per_m (N/m per m), x1_over_b (1/m) and film_left_m (m/m):
+  /// the outputs moved along them are first-order exact (ring_estimator.cpp extrapolated();
+  /// 0 where the output is clamped or the section has no attached film).
+  double d_friction_d_h{0.0}, d_x1_d_h{0.0}, d_film_left_d_h{0.0};
   bool out_of_range{false};
   bool detached{false};  ///< starved below ψ_det: no attached film (F_h = 0)
   /// Where the film sits among the supply regimes, for a load balance that must not step
@@ -232,11 +246,9 @@ struct ReducedSection {
   double detach_psi{0.0}, d_detach_psi_d_h{0.0};
 };
 
-/// Reduced section at film h (m) for node conditions c. `full` = false sets only the loads,
-/// their derivatives and the supply-boundary functions (the Newton iterations' need; the same
-/// values as `full`); friction and the film left stay 0, and x₁/b too unless the section has
-/// no attached film (h ≤ σ or detached: 1). No allocation.
+/// Reduced section at film h (m) for node conditions c: loads, outputs and the supply-
+/// boundary functions, each with its h-derivative. No allocation.
 [[nodiscard]] ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
-                                             double h_m, bool full = true) noexcept;
+                                             double h_m) noexcept;
 
 }  // namespace ringguard::models
