@@ -16,13 +16,14 @@ constexpr double kAttachedLimit = 1.0 - 1e-3;  // x₁/b beyond which no film is
 constexpr double kStarvedLimit = 1e-3;         // x₁/b above which the section is starved
 constexpr double kPinnedStiffness = 1e6;       // × F_R/h: a node held at its detachment limit
 constexpr double kBracketClosed = 1e-7;        // relative bracket width that locates a load jump
-constexpr double kAcross = 1e-9;             // relative step past a located regime boundary
-constexpr double kOvershoot = 1.01;          // … and past the boundary tangent's estimate
-constexpr double kLinearBand = 1e-3;         // relative film change within which an evaluation
-                                             // is moved along its tangents instead of repeated …
-constexpr double kOutputBand = 1e-2;         // … if the outputs move along theirs by at most this
-                                             // (relative; x₁/b absolute): in_linear_band()
-constexpr float kCgResidual = 1e-2f;         // CG residual (relative) that ends the iterations
+constexpr double kAcross = 1e-9;               // relative step past a located regime boundary
+constexpr double kOvershoot = 1.01;            // … and past the boundary tangent's estimate
+// An evaluation is moved along its tangents instead of repeated within a relative film change
+// of kLinearBand if its outputs move along theirs by at most kOutputBand (relative; x₁/b
+// absolute): in_linear_band().
+constexpr double kLinearBand = 1e-3;
+constexpr double kOutputBand = 1e-2;
+constexpr float kCgResidual = 1e-2f;  // CG residual (relative) that ends the iterations
 
 // The section at film h0 + dh from its evaluation s at h0, every quantity moved along its
 // tangent (first-order exact; in_linear_band() bounds what that leaves).
@@ -40,24 +41,28 @@ ReducedSection extrapolated(const ReducedSection& s, double dh) noexcept {
 
 // F_h + F_a of extrapolated(s, dh), without forming the rest.
 double extrapolated_load(const ReducedSection& s, double dh) noexcept {
+  if (dh == 0.0) return s.load_hydro_N_per_m + s.load_asperity_N_per_m;
   return std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0) +
          std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
 }
 
-// Whether film h is within the linear band of the evaluation s at h0: the film moves by at most
-// kLinearBand relative, and along their tangents friction and the film left by at most
-// kOutputBand of their values, x₁/b by at most kOutputBand. Moving s there is accurate to
-// second order, and where the step crosses a table cell's edge (a kink of the multilinear
-// tables) to a fraction of the change itself. On a starved film η changes ~10²× faster than h,
-// and the output gates are the ones that bind. (kOutputBand 10⁻³ instead: mean evaluations per
-// step over the benchmark's cycle 146.5 instead of 132.9 — the outputs' tangents then stop
-// steps the held outputs of before allowed.)
-[[gnu::always_inline]] inline bool in_linear_band(const ReducedSection& s, double h,
-                                                  double h0) noexcept {
+// Whether film h is within the linear band of the evaluation s at h0: on the same side of σ
+// (the section changes branch there), the film moved by at most kLinearBand relative, a finite
+// load slope, and along their tangents friction and the film left move by at most kOutputBand
+// of their values, x₁/b by at most kOutputBand. Moving s there is accurate to second order, and
+// where the step crosses a table cell's edge (a kink of the multilinear tables) to a fraction
+// of the change itself. On a starved film η changes ~10²× faster than h, and the output gates
+// are the ones that bind. The floors (friction 10⁻³ of the load, film left 10⁻³ h) keep a
+// vanishing output from closing the band. A NaN fails every comparison: evaluated.
+[[gnu::always_inline]] inline bool in_linear_band(const ReducedSection& s, double h, double h0,
+                                                  double sigma) noexcept {
   const double dh = std::abs(h - h0);
-  return h0 > 0.0 && dh <= kLinearBand * h0 &&
-         std::abs(s.d_friction_d_h) * dh <= kOutputBand * s.friction_viscous_N_per_m &&
-         std::abs(s.d_film_left_d_h) * dh <= kOutputBand * s.film_left_m &&
+  const double load = s.load_hydro_N_per_m + s.load_asperity_N_per_m;
+  return h0 > 0.0 && (h > sigma) == (h0 > sigma) && dh <= kLinearBand * h0 &&
+         std::isfinite(s.d_load_d_h) &&
+         std::abs(s.d_friction_d_h) * dh <=
+             kOutputBand * (std::abs(s.friction_viscous_N_per_m) + 1e-3 * load) &&
+         std::abs(s.d_film_left_d_h) * dh <= kOutputBand * (s.film_left_m + 1e-3 * h0) &&
          std::abs(s.d_x1_d_h) * dh <= kOutputBand;
 }
 
@@ -419,10 +424,9 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // tangents by ≤ kOutputBand) is closed along the tangents (the error that leaves is second
 // order), never across a regime boundary. The evaluation the film rests on stays in
 // last_/last_h_ for the coupling and the outputs, which extrapolate from it the same way
-// (extrapolated()). Before the outputs moved with their tangents (they were held), a starved
-// film closed only within 10⁻⁵: over the benchmark's cycle the mean evaluations per step fall
-// 151 → 133, the starved upstroke's 2–3 per node to 1–2 (tests: the estimator's accuracy is
-// unchanged or better, RingEstimatorAccuracy).
+// (extrapolated()). The output gates are what let a starved film close here: with its outputs
+// held, as they once were, one had to close within 10⁻⁵ (2–3 evaluations per node on the
+// starved upstroke of the benchmark's cycle instead of 1–2).
 double RingEstimator::solve_node(int i, double target, double h_start, bool& converged,
                                  bool first_evaluated) noexcept {
   const RingTablesView& t = m_.tables_;
@@ -465,7 +469,7 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
     const bool bracketed = lo > 0.0 && hi > 0.0;
     if (slope) {  // a small last step: closed along the tangents, not evaluated
       const double hn = h - r / s.d_load_d_h;
-      if (in_linear_band(s, hn, h) && hn > h_floor && hn < kMaxFilm_m &&
+      if (in_linear_band(s, hn, h, sigma) && hn > h_floor && hn < kMaxFilm_m &&
           (!bracketed || (hn > lo && hn < hi)) && across_boundary(s, h, hn) == hn) {
         converged = true;
         return hn;
@@ -493,11 +497,16 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
   h = sigma;
   lo = -1.0;
   hi = sigma;
+  // The section at h ≤ σ is the asperity load alone (x₁ = 1): kept as the node's evaluation,
+  // so that the coupling and the outputs move it, not the attached film's at h_floor.
   for (int it = 0; it < max_it; ++it) {
-    const TableValue a = asperity_load(t, h);
+    last_[i] = reduced_section(t, c, h);
+    last_h_[i] = h;
+    const ReducedSection& s = last_[i];
     ++evaluations_;
-    const double r = a.value - target;
-    k_[i] = -a.d_dx;
+    const double r = s.load_asperity_N_per_m - target;
+    const double slope = s.d_asperity_d_h;
+    k_[i] = -slope;
     if (std::abs(r) <= tol) {
       converged = true;
       return h;
@@ -507,8 +516,8 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
     } else {
       hi = h;
     }
-    double step = (a.d_dx < 0.0 && std::isfinite(a.d_dx)) ? -r / (h * a.d_dx)
-                                                          : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
+    double step = (slope < 0.0 && std::isfinite(slope)) ? -r / (h * slope)
+                                                        : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
     step = std::clamp(step, -kMaxLogStep, kMaxLogStep);
     double hn = h * std::exp(step);
     if (lo > 0.0 && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
@@ -644,9 +653,12 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     auto evaluate = [&](const Eigen::VectorXd& hh) noexcept {
       for (int i = 0; i < n_; ++i) {
         // The node's last evaluation (every node is evaluated in (a) this step, so it is
-        // this step's): extrapolated along its tangent within the linear band, else a new
-        // evaluation at the trial film.
-        if (!in_linear_band(last_[i], hh[i], last_h_[i])) {
+        // this step's): its loads moved along their tangents within its linear band
+        // (in_linear_band: the film and output gates), else a new evaluation at the trial film.
+        // A node held at its detachment limit keeps the attached side's evaluation (its film
+        // is pinned; any load in the jump is an equilibrium): a trial a hair thicker would
+        // evaluate the detached side.
+        if (limit_[i] == 0 && !in_linear_band(last_[i], hh[i], last_h_[i], sigma)) {
           last_[i] = reduced_section(t, cond_[i], hh[i]);
           last_h_[i] = hh[i];
           ++evaluations_;
@@ -752,7 +764,10 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   total_power_ = 0.0;
   const double arc_m = kTwoPi * 0.5 * geo.bore_m / n_;  // bore circumference per node
   for (int i = 0; i < n_; ++i) {
-    ReducedSection s = in_linear_band(last_[i], h_[i], last_h_[i])
+    // At the detachment limit the outputs are the attached side's evaluation (solve_node), its
+    // hydrodynamic load scaled below to carry the target, as the section does.
+    ReducedSection s = limit_[i] != 0 ? last_[i]
+                       : in_linear_band(last_[i], h_[i], last_h_[i], t.sigma_m)
                            ? extrapolated(last_[i], h_[i] - last_h_[i])
                            : reduced_section(t, cond_[i], h_[i]);
     if (limit_[i] != 0 && s.load_hydro_N_per_m > 0.0) {

@@ -447,7 +447,7 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
         const double dpsi = (dsk - psi * dfin) * inv_in;
         const ColumnSample det = column_at(face, face.detach_psi.data(), cx, cg, cs_cell);
         const double pd = std::clamp(det.value, 0.0, 1.0 - 1e-9);
-        const double dpd = det.d_dX * dX + det.d_dG * dG + det.d_dS * dS;
+        const double dpd = pd == det.value ? det.d_dX * dX + det.d_dG * dG + det.d_dS * dS : 0.0;
         out.detach_psi = pd;
         out.d_detach_psi_d_h = dpd;
         if (psi < pd) {  // no attached film carries the supply: asperities only

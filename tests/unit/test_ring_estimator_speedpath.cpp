@@ -72,9 +72,10 @@ void sweep(std::initializer_list<double> velocities, std::initializer_list<doubl
 // (ring_estimator.cpp extrapolated(): the loads, friction, x₁ and the film left): the
 // h-derivatives reduced_section reports must be those of the values it reports. Checked
 // against finite differences (10⁻³ (h − σ), a step of 10⁻³ in the film coordinate X: the face
-// values are single precision) over flooded, starved and detached films on both
-// strokes; the tables are multilinear, so a difference that straddles a cell edge differs —
-// at most a few per cent of the points may. A clamped output (x₁ at 0 or 1, no film left)
+// values are single precision) over flooded and starved films on both strokes, tallied apart
+// and only where the output varies; the tables are multilinear, so a difference that
+// straddles a cell edge differs — at most 1 % of the points may (2 % of the starved ones). An
+// output held constant (x₁ at a clamp, no attached film — detached or h ≤ σ —, no sliding at U = 0)
 // must report a zero derivative.
 TEST(RingEstimatorSpeedPath, OutputDerivativesMatchFiniteDifferences) {
   const m::RingTablesView t = rig().tables.view();
@@ -82,7 +83,7 @@ TEST(RingEstimatorSpeedPath, OutputDerivativesMatchFiniteDifferences) {
     const char* name;
     double m::ReducedSection::*value;
     double m::ReducedSection::*derivative;
-    int checked = 0, bad = 0;
+    int checked[2] = {0, 0}, bad[2] = {0, 0};  // [flooded, starved]
   };
   Output outputs[] = {
       {"load", nullptr, &m::ReducedSection::d_load_d_h},
@@ -92,50 +93,72 @@ TEST(RingEstimatorSpeedPath, OutputDerivativesMatchFiniteDifferences) {
       {"x1", &m::ReducedSection::x1_over_b, &m::ReducedSection::d_x1_d_h},
       {"film left", &m::ReducedSection::film_left_m, &m::ReducedSection::d_film_left_d_h},
   };
-  int clamped_x1 = 0, starved = 0;
-  sweep({-6.0, -1.5, -0.3, -0.05, 0.05, 1.5, 6.0}, {0.05e-6, 0.3e-6, 1.0e-6},
+  int constant_outputs = 0;
+  sweep({-6.0, -1.5, -0.3, -0.05, 0.0, 0.05, 1.5, 6.0}, {0.05e-6, 0.3e-6, 1.0e-6},
         [&](const m::NodeConditions& c, double h) {
+          const m::ReducedSection s = m::reduced_section(t, c, h);
+          // Where an output is held constant its derivative is 0: no attached film (detached,
+          // or h ≤ σ just below the sweep's films), no sliding (friction, film left), x₁ at
+          // a clamp.
+          const m::ReducedSection below = m::reduced_section(t, c, 0.99 * t.sigma_m);
+          for (const m::ReducedSection* r : {&s, &below}) {
+            if (r->detached || r->x1_over_b == 0.0 || r->x1_over_b == 1.0) {
+              ASSERT_EQ(r->d_x1_d_h, 0.0) << c.ring_velocity_m_per_s << " " << h;
+              ++constant_outputs;
+            }
+            if (r->detached || r == &below || c.ring_velocity_m_per_s == 0.0) {
+              ASSERT_EQ(r->d_friction_d_h, 0.0) << c.ring_velocity_m_per_s << " " << h;
+              ASSERT_EQ(r->d_film_left_d_h, 0.0) << c.ring_velocity_m_per_s << " " << h;
+              ++constant_outputs;
+            }
+          }
           // Not within 5 % of σ: there the face values (single precision) change over a step
           // by little more than their rounding (the face test checks the partials themselves).
           if (h < 1.05 * t.sigma_m) return;
           const double dh = 1e-3 * (h - t.sigma_m);  // X = ln(h/σ − 1) moves by 10⁻³
-          const m::ReducedSection s = m::reduced_section(t, c, h);
           const m::ReducedSection lo = m::reduced_section(t, c, h - dh);
           const m::ReducedSection hi = m::reduced_section(t, c, h + dh);
           if (s.detached || lo.detached || hi.detached) return;  // the jump itself
-          if (s.supply_limited && s.supply_w > 1.0) ++starved;
-          if (s.x1_over_b == 0.0 || s.x1_over_b == 1.0) {
-            ++clamped_x1;
-            ASSERT_EQ(s.d_x1_d_h, 0.0) << c.ring_velocity_m_per_s << " " << h;
-          }
+          const int starved = s.supply_limited && s.supply_w > 1.0 ? 1 : 0;
           for (Output& o : outputs) {
             auto value = [&](const m::ReducedSection& r) {
               return o.value ? r.*o.value : r.load_hydro_N_per_m + r.load_asperity_N_per_m;
             };
-            // The central difference, or a one-sided one where a cell edge or the squeeze kink
-            // inside one of the two intervals spoils that one (and the central). 1 % of the larger magnitude, or 2·10⁻² in
-            // d ln(value)/d ln h: over the estimator's 10⁻³ h band, 2·10⁻⁵ of the value. (The
-            // film left's derivative is often a near-cancellation of f_q' L and f_q L', each
-            // ~50× the sum, and single-precision face values make the difference that noisy.)
             const double d = s.*o.derivative;
+            if (d == 0.0 && value(lo) == value(hi)) continue;  // held: checked above
+            // The central difference, or a one-sided one where a cell edge or the squeeze
+            // kink inside one of the two intervals spoils that one (and the central). 1 % of
+            // the larger magnitude, or 2·10⁻² in d ln(value)/d ln h: over the estimator's
+            // 10⁻³ h band, 2·10⁻⁵ of the value. (The film left's derivative is often a
+            // near-cancellation of f_q' L and f_q L', each ~50× the sum, and single-precision
+            // face values make the difference that noisy.)
             auto agrees = [&](double fd) {
               return std::abs(d - fd) <=
                      1e-2 * std::max(std::abs(d), std::abs(fd)) + 2e-2 * std::abs(value(s)) / h;
             };
-            ++o.checked;
+            ++o.checked[starved];
             if (!agrees((value(hi) - value(lo)) / (2.0 * dh)) &&
                 !agrees((value(hi) - value(s)) / dh) && !agrees((value(s) - value(lo)) / dh)) {
-              ++o.bad;
+              ++o.bad[starved];
             }
           }
         });
-  EXPECT_GT(starved, 100);    // the sweep reaches starved films …
-  EXPECT_GT(clamped_x1, 100);  // … and flooded ones (x₁ = 0)
+  EXPECT_GT(constant_outputs, 1000);
   for (const Output& o : outputs) {
-    std::printf("%-9s derivative vs finite differences: %d of %d points differ\n", o.name,
-                o.bad, o.checked);
-    ASSERT_GT(o.checked, 1000) << o.name;
-    EXPECT_LE(o.bad, o.checked / 50) << o.name << ": " << o.bad << " of " << o.checked;
+    std::printf(
+        "%-9s derivative vs finite differences: flooded %d of %d points differ, starved "
+        "%d of %d\n",
+        o.name, o.bad[0], o.checked[0], o.bad[1], o.checked[1]);
+    // x₁ varies on starved films only.
+    const bool starved_only = o.value == &m::ReducedSection::x1_over_b;
+    ASSERT_GT(o.checked[1], 300) << o.name << " starved";
+    if (!starved_only) {
+      ASSERT_GT(o.checked[0], 300) << o.name << " flooded";
+    }
+    for (int k = 0; k < 2; ++k) {  // starved: η moves ~10²× faster, crossing more cell edges
+      EXPECT_LE(o.bad[k], o.checked[k] / (k == 0 ? 100 : 50))
+          << o.name << ": " << o.bad[k] << " of " << o.checked[k] << (k ? " starved" : " flooded");
+    }
   }
 }
 

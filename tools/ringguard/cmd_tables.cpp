@@ -26,6 +26,7 @@
 #include "options.hpp"
 #include "progress.hpp"
 #include "ringguard/models/artefact_checksum.hpp"
+#include "ringguard/models/artefact_schema.hpp"
 #include "ringguard/offline/artefact_writer.hpp"
 #include "ringguard/offline/ring_tables.hpp"
 #include "ringguard/offline/sapphire_model.hpp"
@@ -275,15 +276,18 @@ void add_tables(CLI::App& app, int& exit_code) {
   auto merge = std::make_shared<MergeOptions>();
   CLI::App* sub = app.add_subcommand(
       "tables",
-      "Generate the artefact the daemon loads (HDF5, schema ringguard.artefact 1.1, layout in "
-      "models/include/ringguard/models/artefact_schema.hpp): the ring tables over the "
-      "operating envelope, the estimator's ring data, lubricant tables and the sapphire "
-      "reduced model. Parallel on all cores (TBB); progress with ETA on stderr; the same "
-      "inputs give the same datasets. With --shard i/n only part i of n of the ring-table "
-      "work, written as a shard file (not loadable by the daemon) for `tables merge`; shard 0 "
-      "also computes the sapphire model and the rest once.\n"
-      "Exit codes: 0 done, 2 bad configuration or options, 3 output not writable, 4 a solve "
-      "failed.");
+      "Generate the artefact the daemon loads (HDF5, schema " +
+          std::string(models::kArtefactSchemaName) + " " +
+          std::to_string(models::kArtefactSchemaMajor) + "." +
+          std::to_string(models::kArtefactSchemaMinor) +
+          ", layout in models/include/ringguard/models/artefact_schema.hpp): the ring tables "
+          "over the operating envelope, the estimator's ring data, lubricant tables and the "
+          "sapphire reduced model. Parallel on all cores (TBB); progress with ETA on stderr; "
+          "the same inputs give the same datasets. With --shard i/n only part i of n of the "
+          "ring-table work, written as a shard file (not loadable by the daemon) for `tables "
+          "merge`; shard 0 also computes the sapphire model and the rest once.\n"
+          "Exit codes: 0 done, 2 bad configuration or options, 3 output not writable, 4 a "
+          "solve failed.");
   sub->add_option("-c,--config", opts->config,
                   "engine configuration TOML with [sapphire] enabled (tools/config/README.md)")
       ->check(CLI::ExistingFile);

@@ -91,13 +91,15 @@ struct RingEstimatorSettings {
   bool coupled{true};                ///< false: each node by its own load balance (C ignored)
   double tolerance{1e-5};            ///< local load balance, relative to F_R (the film error
                                      ///< it leaves is below tolerance/|d ln F/d ln h| ≤ 1e-5;
-                                     ///< a last Newton step of ≤ 10⁻³ h is taken unevaluated:
+                                     ///< a last Newton step of ≤ 10⁻³ h whose outputs move
+                                     ///< ≤ 10⁻² along their tangents is taken unevaluated:
                                      ///< its own film error is second order, ≲ 10⁻⁶ h)
   double coupling_tolerance{1e-4};   ///< max |G_i| of (*) relative to F_R
   int max_local_iterations{30};      ///< per node and step
   int max_coupling_iterations{3};    ///< coupled Newton iterations per step, ≥ 1 (with none the
                                      ///< carried reaction would drift, step (a))
-  int cg_iterations{2};              ///< preconditioned CG iterations per coupled iteration
+  int cg_iterations{2};              ///< preconditioned CG iterations per coupled iteration,
+                                     ///< at most: they stop at 10⁻² of the first residual
   int evaporation_rows_per_step{1};  ///< bore-temperature rows refreshed per step (round robin;
                                      ///< 120 rows at 10 kHz: all every 12 ms, ≪ the wall's
                                      ///< thermal time; each row costs N exponentials)
@@ -179,7 +181,7 @@ class RingEstimatorModel {
 
  private:
   friend class RingEstimator;
-  RingTablesView tables_;  // the caller's views, the face axes with inv_width_ added
+  RingTablesView tables_;             // the caller's views, the face axes with inv_width_ added
   std::vector<double> inv_width_[8];  // AxisView::inv_width of the two faces' four axes
   RingEstimatorGeometry geo_;
   RingEstimatorSettings settings_;

@@ -94,7 +94,7 @@ struct AxisView {
   bool uniform{false};            ///< nodes equally spaced (lookup by division)
   const char* name{""};           ///< e.g. "ln(h/sigma-1)"
   const char* unit{""};           ///< "1" for dimensionless
-  /// Optional, the lookup's divisions done beforehand (with_inverse_widths()): per cell
+  /// Optional, the lookup's divisions done beforehand (inverse_widths()): per cell
   /// 1/(nodes[i+1] − nodes[i]), or for a uniform axis the one value (n − 1)/(last − first).
   /// The same quotients locate() otherwise forms per lookup, so the cells, weights and their
   /// derivatives are bit-identical either way; empty: locate() divides.
