@@ -27,12 +27,17 @@ constexpr float kCgResidual = 1e-2f;  // CG residual (relative) that ends the it
 
 // The section at film h0 + dh from its evaluation s at h0, every quantity moved along its
 // tangent (first-order exact; in_linear_band() bounds what that leaves).
+double moved_asperity(const ReducedSection& s, double dh) noexcept {
+  return std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
+}
+double moved_hydro(const ReducedSection& s, double dh) noexcept {
+  return std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0);
+}
 ReducedSection extrapolated(const ReducedSection& s, double dh) noexcept {
   ReducedSection out = s;
   if (dh == 0.0) return out;
-  out.load_asperity_N_per_m = std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
-  out.load_hydro_N_per_m =
-      std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0);
+  out.load_asperity_N_per_m = moved_asperity(s, dh);
+  out.load_hydro_N_per_m = moved_hydro(s, dh);
   out.friction_viscous_N_per_m = std::max(s.friction_viscous_N_per_m + s.d_friction_d_h * dh, 0.0);
   out.x1_over_b = std::clamp(s.x1_over_b + s.d_x1_d_h * dh, 0.0, 1.0);
   out.film_left_m = std::max(s.film_left_m + s.d_film_left_d_h * dh, 0.0);
@@ -42,8 +47,7 @@ ReducedSection extrapolated(const ReducedSection& s, double dh) noexcept {
 // F_h + F_a of extrapolated(s, dh), without forming the rest.
 double extrapolated_load(const ReducedSection& s, double dh) noexcept {
   if (dh == 0.0) return s.load_hydro_N_per_m + s.load_asperity_N_per_m;
-  return std::max(s.load_hydro_N_per_m + (s.d_load_d_h - s.d_asperity_d_h) * dh, 0.0) +
-         std::max(s.load_asperity_N_per_m + s.d_asperity_d_h * dh, 0.0);
+  return moved_hydro(s, dh) + moved_asperity(s, dh);
 }
 
 // Whether film h is within the linear band of the evaluation s at h0: on the same side of σ
@@ -427,8 +431,12 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // (extrapolated()). The output gates are what let a starved film close here: with its outputs
 // held, as they once were, one had to close within 10⁻⁵ (2–3 evaluations per node on the
 // starved upstroke of the benchmark's cycle instead of 1–2).
-double RingEstimator::solve_node(int i, double target, double h_start, bool& converged,
-                                 bool first_evaluated) noexcept {
+void RingEstimator::start_node(int i, double h_start) noexcept {
+  last_h_[i] = start_film(h_start, m_.tables_.sigma_m);
+  last_[i] = reduced_section(m_.tables_, cond_[i], last_h_[i]);
+}
+
+double RingEstimator::solve_node(int i, double target, bool& converged) noexcept {
   const RingTablesView& t = m_.tables_;
   const NodeConditions& c = cond_[i];
   const double sigma = t.sigma_m;
@@ -437,12 +445,12 @@ double RingEstimator::solve_node(int i, double target, double h_start, bool& con
   const int max_it = m_.settings_.max_local_iterations;
   converged = false;
   limit_[i] = 0;
-  double h = first_evaluated ? last_h_[i] : start_film(h_start, sigma);
+  double h = last_h_[i];        // start_node()'s film and evaluation
   double lo = -1.0, hi = -1.0;  // thinner film with surplus load, thicker with deficit
   ReducedSection s_lo{};        // the evaluation at lo (a node at its limit keeps it)
   bool asperity_branch = false;
   for (int it = 0; it < max_it; ++it) {
-    if (it > 0 || !first_evaluated) {
+    if (it > 0) {
       last_[i] = reduced_section(t, c, h);  // kept for the outputs when the film stays
       last_h_[i] = h;
     }
@@ -606,7 +614,8 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       cond_[i].time_step_s = 0.0;
       cond_[i].squeeze_rate_m_per_s = 0.0;
       bool conv = false;
-      h_[i] = solve_node(i, f_r, 2.0 * t.sigma_m, conv);
+      start_node(i, 2.0 * t.sigma_m);
+      h_[i] = solve_node(i, f_r, conv);
       h_prev_[i] = h_[i];
     }
   }
@@ -631,14 +640,11 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // Every node's first evaluation (at its predicted film) in one pass, then the solves from
   // them: the independent evaluations back to back overlap in the pipeline better than with a
   // Newton's branches between them (uncoupled step median 10.71 → 10.55 µs, bench).
-  for (int i = 0; i < n_; ++i) {
-    last_h_[i] = start_film(h_pred_[i], t.sigma_m);
-    last_[i] = reduced_section(t, cond_[i], last_h_[i]);
-  }
+  for (int i = 0; i < n_; ++i) start_node(i, h_pred_[i]);
   for (int i = 0; i < n_; ++i) {
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
     bool conv = false;
-    h_[i] = solve_node(i, target_[i], h_pred_[i], conv, true);
+    h_[i] = solve_node(i, target_[i], conv);
     all_converged = all_converged && conv;
   }
   // (b) coupled Newton on G(h) = F_L(h) − F_R − S(h − d) = 0, globalised: a step is taken

@@ -248,9 +248,10 @@ class RingEstimator {
   [[nodiscard]] double time_s() const noexcept { return time_s_; }
 
  private:
-  // first_evaluated: last_[i] holds the evaluation at the start film, last_h_[i].
-  double solve_node(int i, double target, double h_start, bool& converged,
-                    bool first_evaluated = false) noexcept;
+  // The local solve of node i starts from last_[i] at last_h_[i], which start_node() sets: the
+  // section at h_start (clamped to the film range).
+  void start_node(int i, double h_start) noexcept;
+  double solve_node(int i, double target, bool& converged) noexcept;
   double film_now(std::size_t cell) const noexcept;
   void move_ring(double z_new) noexcept;
   double cell_supply(int i) const noexcept;
