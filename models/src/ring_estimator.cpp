@@ -272,6 +272,10 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   if (!model.ok()) n_ = 0;  // an invalid model: every step returns kInvalidInput
   const std::size_t n = static_cast<std::size_t>(n_);
   limit_.assign(static_cast<std::size_t>(n_), 0);
+  lo_.assign(static_cast<std::size_t>(n_), -1.0);
+  hi_.assign(static_cast<std::size_t>(n_), -1.0);
+  lo_eval_.assign(static_cast<std::size_t>(n_), ReducedSection{});
+  active_.assign(static_cast<std::size_t>(n_), 0);
   visc_oor_.assign(static_cast<std::size_t>(n_), 0);
   visc_T_.assign(n, std::numeric_limits<double>::quiet_NaN());  // never equal: first lookup
   visc_mu_.assign(n, 0.0);
@@ -288,6 +292,7 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   cell_film_.assign(cells, 0.0);
   cell_time_.assign(cells, 0.0);
   cell_rate_.assign(cells, 0.0);
+  cell_T_.assign(cells, std::numeric_limits<double>::quiet_NaN());  // no rate set yet
   bore_wear_.assign(cells, 0.0);
   for (auto* v : {&x_, &r_, &q_, &y_, &dh_, &tmp_}) v->setZero(n_);
   for (auto* v : {&kf_, &zf_, &pf_, &qf_, &yf_, &tf_, &dhf_}) v->setZero(n_);
@@ -341,6 +346,11 @@ void RingEstimator::refresh_rates(std::span<const double> t_K) noexcept {
     rate_row_ = (rate_row_ + 1) % m_cells_;
     for (int i = 0; i < n_; ++i) {
       const std::size_t c = static_cast<std::size_t>(i) * m_cells_ + k;
+      // The rate is a function of the temperature alone: an unchanged temperature (the
+      // thermal model updates every 10 ms, the rows cycle every 12 steps) keeps the cell as
+      // it is — the same rate, no exponential, and no rebasing of its lazy film.
+      if (t_K[c] == cell_T_[c]) continue;
+      cell_T_[c] = t_K[c];
       cell_film_[c] = film_now(c);  // the old rate up to now, the new one from now on
       cell_time_[c] = time_s_;
       const double rate = sample_uniform(m_.tables_.evaporation, t_K[c]).value;
@@ -355,6 +365,7 @@ bool RingEstimator::set_bore_temperature(std::span<const double> t_K) noexcept {
     if (!finite_positive(t)) return false;
   }
   for (std::size_t c = 0; c < t_K.size(); ++c) {
+    cell_T_[c] = t_K[c];
     cell_film_[c] = film_now(c);
     cell_time_[c] = time_s_;
     const double rate = sample_uniform(m_.tables_.evaporation, t_K[c]).value;
@@ -434,80 +445,86 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 void RingEstimator::start_node(int i, double h_start) noexcept {
   last_h_[i] = start_film(h_start, m_.tables_.sigma_m);
   last_[i] = reduced_section(m_.tables_, cond_[i], last_h_[i]);
+  lo_[i] = -1.0;  // no bracket yet
+  hi_[i] = -1.0;
+  limit_[i] = 0;
 }
 
-double RingEstimator::solve_node(int i, double target, bool& converged) noexcept {
+// One iteration of node i's local solve on its evaluation last_[i] at last_h_[i]: kConverged
+// (h_[i] the solution), kStopped (lift-off: h_[i] = kMaxFilm_m carries more than the target),
+// kAsperity (the film just above σ carries too little: solve_asperity()) or kNext (h_[i] the
+// next film to evaluate; the last iterate when the iterations end there).
+RingEstimator::LocalStep RingEstimator::local_update(int i) noexcept {
+  const double sigma = m_.tables_.sigma_m;
+  const double target = target_[i];
+  const double tol = m_.settings_.tolerance * target;
+  const double h_floor = film_floor(sigma);
+  const double h = last_h_[i];
+  const ReducedSection& s = last_[i];
+  double& lo = lo_[i];  // thinner film with surplus load …
+  double& hi = hi_[i];  // … thicker with deficit (−1: none yet)
+  ++evaluations_;
+  const double r = s.load_hydro_N_per_m + s.load_asperity_N_per_m - target;
+  k_[i] = -s.d_load_d_h;
+  h_[i] = h;
+  if (std::abs(r) <= tol) return LocalStep::kConverged;
+  if (r > 0.0) {
+    lo = h;
+    lo_eval_[i] = s;  // the evaluation at lo (a node at its limit keeps it)
+    // Lift-off: carries more than the target even at kMaxFilm_m.
+    if (h >= kMaxFilm_m) return LocalStep::kStopped;
+  } else {
+    hi = h;
+    // The film just above σ cannot carry it: asperities alone.
+    if (h <= h_floor) return LocalStep::kAsperity;
+  }
+  const bool slope = s.d_load_d_h < 0.0 && std::isfinite(s.d_load_d_h);
+  const bool bracketed = lo > 0.0 && hi > 0.0;
+  if (slope) {  // a small last step: closed along the tangents, not evaluated
+    const double hn = h - r / s.d_load_d_h;
+    if (in_linear_band(s, hn, h, sigma) && hn > h_floor && hn < kMaxFilm_m &&
+        (!bracketed || (hn > lo && hn < hi)) && across_boundary(s, h, hn) == hn) {
+      h_[i] = hn;
+      return LocalStep::kConverged;
+    }
+  }
+  double step = slope ? -r / (h * s.d_load_d_h) : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
+  step = std::clamp(step, -kMaxLogStep, kMaxLogStep);
+  double hn = across_boundary(s, h, std::clamp(h * std::exp(step), h_floor, kMaxFilm_m));
+  if (bracketed && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
+  if (bracketed && hi - lo <= kBracketClosed * hi) {
+    // The bracket closed on a jump of the load: the detachment limit (ring_tables.hpp,
+    // ψ = ψ_det; the section's kDetachmentLimit). Every load between the two sides has
+    // this film; the outputs are taken on the attached side, its pressure scaled to carry
+    // the target (as the section does).
+    limit_[i] = 1;
+    last_[i] = lo_eval_[i];  // the attached side's evaluation, not the last (detached) one
+    last_h_[i] = lo;
+    h_[i] = lo;
+    return LocalStep::kConverged;
+  }
+  h_[i] = hn;  // the film if the iterations end here
+  return LocalStep::kNext;
+}
+
+bool RingEstimator::finish_local(int i, LocalStep r) noexcept {
+  if (r == LocalStep::kConverged) return true;
+  if (r == LocalStep::kAsperity) return solve_asperity(i);
+  return false;  // kStopped, or kNext after the last iteration: h_[i] is the last iterate
+}
+
+// Full boundary: F_a(h) = target on (0, σ], F_a falling.
+bool RingEstimator::solve_asperity(int i) noexcept {
   const RingTablesView& t = m_.tables_;
   const NodeConditions& c = cond_[i];
   const double sigma = t.sigma_m;
+  const double target = target_[i];
   const double tol = m_.settings_.tolerance * target;
-  const double h_floor = film_floor(sigma);
-  const int max_it = m_.settings_.max_local_iterations;
-  converged = false;
-  limit_[i] = 0;
-  double h = last_h_[i];        // start_node()'s film and evaluation
-  double lo = -1.0, hi = -1.0;  // thinner film with surplus load, thicker with deficit
-  ReducedSection s_lo{};        // the evaluation at lo (a node at its limit keeps it)
-  bool asperity_branch = false;
-  for (int it = 0; it < max_it; ++it) {
-    if (it > 0) {
-      last_[i] = reduced_section(t, c, h);  // kept for the outputs when the film stays
-      last_h_[i] = h;
-    }
-    const ReducedSection& s = last_[i];
-    ++evaluations_;
-    const double r = s.load_hydro_N_per_m + s.load_asperity_N_per_m - target;
-    k_[i] = -s.d_load_d_h;
-    if (std::abs(r) <= tol) {
-      converged = true;
-      return h;
-    }
-    if (r > 0.0) {
-      lo = h;
-      s_lo = s;
-      if (h >= kMaxFilm_m) return h;  // lift-off: carries more than F_R even at kMaxFilm_m
-    } else {
-      hi = h;
-      if (h <= h_floor) {  // the film just above σ cannot carry it: asperities alone
-        asperity_branch = true;
-        break;
-      }
-    }
-    const bool slope = s.d_load_d_h < 0.0 && std::isfinite(s.d_load_d_h);
-    const bool bracketed = lo > 0.0 && hi > 0.0;
-    if (slope) {  // a small last step: closed along the tangents, not evaluated
-      const double hn = h - r / s.d_load_d_h;
-      if (in_linear_band(s, hn, h, sigma) && hn > h_floor && hn < kMaxFilm_m &&
-          (!bracketed || (hn > lo && hn < hi)) && across_boundary(s, h, hn) == hn) {
-        converged = true;
-        return hn;
-      }
-    }
-    double step = slope ? -r / (h * s.d_load_d_h) : (r > 0.0 ? kMaxLogStep : -kMaxLogStep);
-    step = std::clamp(step, -kMaxLogStep, kMaxLogStep);
-    double hn = across_boundary(s, h, std::clamp(h * std::exp(step), h_floor, kMaxFilm_m));
-    if (bracketed && !(hn > lo && hn < hi)) hn = std::sqrt(lo * hi);
-    if (bracketed && hi - lo <= kBracketClosed * hi) {
-      // The bracket closed on a jump of the load: the detachment limit (ring_tables.hpp,
-      // ψ = ψ_det; the section's kDetachmentLimit). Every load between the two sides has
-      // this film; the outputs are taken on the attached side, its pressure scaled to carry
-      // the target (as the section does).
-      converged = true;
-      limit_[i] = 1;
-      last_[i] = s_lo;  // the attached side's evaluation, not the last (detached) one
-      last_h_[i] = lo;
-      return lo;
-    }
-    h = hn;
-  }
-  if (!asperity_branch) return h;
-  // Full boundary: F_a(h) = target on (0, σ], F_a falling.
-  h = sigma;
-  lo = -1.0;
-  hi = sigma;
+  double h = sigma;
+  double lo = -1.0, hi = sigma;
   // The section at h ≤ σ is the asperity load alone (x₁ = 1): kept as the node's evaluation,
   // so that the coupling and the outputs move it, not the attached film's at h_floor.
-  for (int it = 0; it < max_it; ++it) {
+  for (int it = 0; it < m_.settings_.max_local_iterations; ++it) {
     last_[i] = reduced_section(t, c, h);
     last_h_[i] = h;
     const ReducedSection& s = last_[i];
@@ -515,10 +532,8 @@ double RingEstimator::solve_node(int i, double target, bool& converged) noexcept
     const double r = s.load_asperity_N_per_m - target;
     const double slope = s.d_asperity_d_h;
     k_[i] = -slope;
-    if (std::abs(r) <= tol) {
-      converged = true;
-      return h;
-    }
+    h_[i] = h;
+    if (std::abs(r) <= tol) return true;
     if (r > 0.0) {
       lo = h;
     } else {
@@ -532,7 +547,46 @@ double RingEstimator::solve_node(int i, double target, bool& converged) noexcept
     if (lo < 0.0 && !(hn < hi)) hn = 0.5 * (h + hi);
     h = hn;
   }
-  return h;
+  h_[i] = h;
+  return false;
+}
+
+// Step (a) for every node, from start_node()'s evaluations, in rounds: every unfinished
+// node's evaluation back to back, then every one's Newton update. A node's next film depends
+// on its own evaluation only, so the evaluations of a round are independent and overlap in
+// the pipeline, where a node's iterations one after the other are a chain of dependent
+// evaluations (each node's sequence of films is the one it would take alone).
+bool RingEstimator::solve_locals() noexcept {
+  const RingTablesView& t = m_.tables_;
+  bool all = true;
+  int active = 0;
+  for (int i = 0; i < n_; ++i) {
+    const LocalStep r = local_update(i);
+    if (r == LocalStep::kNext) {
+      active_[active++] = i;
+    } else {
+      all = finish_local(i, r) && all;
+    }
+  }
+  for (int it = 1; it < m_.settings_.max_local_iterations && active > 0; ++it) {
+    for (int j = 0; j < active; ++j) {
+      const int i = active_[j];
+      last_h_[i] = h_[i];
+      last_[i] = reduced_section(t, cond_[i], h_[i]);
+    }
+    int kept = 0;
+    for (int j = 0; j < active; ++j) {
+      const int i = active_[j];
+      const LocalStep r = local_update(i);
+      if (r == LocalStep::kNext) {
+        active_[kept++] = i;
+      } else {
+        all = finish_local(i, r) && all;
+      }
+    }
+    active = kept;
+  }
+  return all && active == 0;  // still active: the iteration limit, h_[i] the last iterate
 }
 
 EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
@@ -613,11 +667,11 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     for (int i = 0; i < n_; ++i) {
       cond_[i].time_step_s = 0.0;
       cond_[i].squeeze_rate_m_per_s = 0.0;
-      bool conv = false;
+      target_[i] = f_r;
       start_node(i, 2.0 * t.sigma_m);
-      h_[i] = solve_node(i, f_r, conv);
-      h_prev_[i] = h_[i];
     }
+    (void)solve_locals();
+    for (int i = 0; i < n_; ++i) h_prev_[i] = h_[i];
   }
   for (int i = 0; i < n_; ++i) {
     cond_[i].time_step_s = dt;
@@ -638,15 +692,15 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // no restoring term of its own: the coupled iterations keep |G| within the tolerance
   // (max_coupling_iterations ≥ 1), so R stays within it of S(h_prev − d).
   // Every node's first evaluation (at its predicted film) in one pass, then the solves from
-  // them: the independent evaluations back to back overlap in the pipeline better than with a
-  // Newton's branches between them (uncoupled step median 10.71 → 10.55 µs, bench).
-  for (int i = 0; i < n_; ++i) start_node(i, h_pred_[i]);
+  // them in rounds (solve_locals): the independent evaluations back to back overlap in the
+  // pipeline better than with a Newton's branches between them (bench, coupled: the one
+  // pass took the median 10.71 → 10.55 µs uncoupled; the rounds p99 / p99.9 77 / 95 → 68 / 85
+  // µs, the same films and evaluation counts).
   for (int i = 0; i < n_; ++i) {
+    start_node(i, h_pred_[i]);
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
-    bool conv = false;
-    h_[i] = solve_node(i, target_[i], conv);
-    all_converged = all_converged && conv;
   }
+  all_converged = solve_locals() && all_converged;
   // (b) coupled Newton on G(h) = F_L(h) − F_R − S(h − d) = 0, globalised: a step is taken
   // only if it lowers the merit max|G_i|/F_R (halved up to 4 times) — the load curve has a
   // kink at ḣ = 0 (the squeeze film carries on approach only), where a Newton step from the
@@ -770,7 +824,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   total_power_ = 0.0;
   const double arc_m = kTwoPi * 0.5 * geo.bore_m / n_;  // bore circumference per node
   for (int i = 0; i < n_; ++i) {
-    // At the detachment limit the outputs are the attached side's evaluation (solve_node), its
+    // At the detachment limit the outputs are the attached side's evaluation (local_update), its
     // hydrodynamic load scaled below to carry the target, as the section does.
     ReducedSection s = limit_[i] != 0 ? last_[i]
                        : in_linear_band(last_[i], h_[i], last_h_[i], t.sigma_m)

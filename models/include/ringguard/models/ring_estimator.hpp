@@ -22,7 +22,8 @@
 //     Solved by (a) one bracketed scalar Newton per node on F_L,i(h_i) = F_R + R_i (exact for
 //     the local nonlinearity: squeeze, starvation, the σ branch, the detachment jump) with the
 //     ring's elastic reaction frozen at the load the node carried at the end of the last step,
-//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (a node held at a detachment limit: S(h_p − d)).
+//     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (a node held at a detachment limit: S(h_p − d));
+//     the nodes iterate in rounds, each round's evaluations back to back (independent nodes).
 //     |G| ≤ the coupling tolerance on every converged step, so R stays within it of
 //     S(h_p − d); a restoring coupled iteration is required (max_coupling_iterations ≥ 1);
 //     why not S(h_p − d) itself: ring_estimator.cpp, step (a). A Newton step that would cross a
@@ -248,10 +249,18 @@ class RingEstimator {
   [[nodiscard]] double time_s() const noexcept { return time_s_; }
 
  private:
-  // The local solve of node i starts from last_[i] at last_h_[i], which start_node() sets: the
-  // section at h_start (clamped to the film range).
+  // Step (a), the local solve of node i on target_[i] (ring_estimator.cpp): it starts from
+  // last_[i] at last_h_[i], which start_node() sets (the section at h_start, clamped to the
+  // film range); local_update() is one iteration on last_[i] (the film it leaves in h_[i]:
+  // the solution when done, else the next film to evaluate); solve_locals() runs every node's
+  // iterations in rounds; solve_asperity() is the full-boundary branch (h ≤ σ). The bools: the
+  // load balance met its tolerance.
+  enum class LocalStep : std::uint8_t { kNext, kConverged, kStopped, kAsperity };
   void start_node(int i, double h_start) noexcept;
-  double solve_node(int i, double target, bool& converged) noexcept;
+  LocalStep local_update(int i) noexcept;
+  bool finish_local(int i, LocalStep r) noexcept;
+  bool solve_asperity(int i) noexcept;
+  bool solve_locals() noexcept;
   double film_now(std::size_t cell) const noexcept;
   void move_ring(double z_new) noexcept;
   double cell_supply(int i) const noexcept;
@@ -271,12 +280,16 @@ class RingEstimator {
   // Outputs.
   std::vector<double> f_hyd_, f_asp_, fric_, power_, film_left_, supply_, x1_, wear_rate_;
   std::vector<Regime> regime_;
-  std::vector<std::uint8_t> limit_;       // node at its detachment limit (solve_node)
+  std::vector<std::uint8_t> limit_;       // node at its detachment limit (local_update)
+  std::vector<double> lo_, hi_;           // local solve: bracket (−1: no side yet) …
+  std::vector<ReducedSection> lo_eval_;   // … the evaluation at lo_ …
+  std::vector<int> active_;               // … and the nodes still iterating (solve_locals)
   std::vector<double> visc_T_, visc_mu_;  // viscosity lookup per node: temperature → μ …
   std::vector<std::uint8_t> visc_oor_;    // … and its out-of-range flag
   std::vector<double> deposit_;           // film to deposit at the next move (downstroke only)
   // Bore film cells (lazy evaporation) and wear.
   std::vector<double> cell_film_, cell_time_, cell_rate_, bore_wear_, ring_wear_;
+  std::vector<double> cell_T_;  // the temperature cell_rate_ was set from (NaN: none yet)
   int rate_row_{0};
   double time_s_{0.0}, z_ring_{0.0}, v_{0.0}, f_r_{0.0}, residual_{0.0}, total_power_{0.0};
   int evaluations_{0}, coupling_its_{0};
