@@ -226,6 +226,8 @@ SapphireRiskModel::SapphireRiskModel(const SapphireRomView& view)
   phase_z_.assign(r, 0.0);
   phase_bu_.assign(r, 0.0);
   phase_node_v_.assign(sz(view_.node_count), 0.0);
+  phase_node_t_.assign(sz(view_.node_count), 0.0);
+  phase_sigma1_.assign(sz(view_.stress_point_count), 0.0);
   phase_cam_v_.assign(sz(view_.camera_count), 0.0);
   phase_stress_.assign(3 * sz(view_.stress_point_count), 0.0);
   phase_u_.assign(u_.size(), 0.0);
@@ -343,14 +345,25 @@ SapphireStatus SapphireRiskModel::finish_step(bool in_range) noexcept {
   return update_risk(in_range) ? SapphireStatus::kOk : SapphireStatus::kOutOfTableRange;
 }
 
-// Phased step. Work segments in order, each a matrix–vector product done column range by
-// column range: the corrected surface-node rows (only with a folded correction), A_d z,
-// B_d u (into their own sums, added as step() adds them), then the node, camera and stress
-// rows at the new state; the last phase converts, corrects and commits (update_outputs'
-// per-row work on the precomputed products, then finish_step()).
+// Phased step. Work segments in order, each done unit range by unit range: first
+// matrix–vector products, a unit a column (work: its rows) — the corrected surface-node rows
+// (only with a folded correction), A_d z, B_d u (into their own sums, added as step() adds
+// them), then the node, camera and stress rows at the new state; then update_outputs' per-row
+// work on those products, into phase buffers — the node temperatures (a unit a node, work
+// kConvertWork: a table lookup against a multiply–add), and per stress point (a unit) its
+// three rows' nonlinearity corrections (work kCorrectionWork per coefficient: a gathered
+// multiply–add) and its principal stress. The last phase commits: the node and stress
+// outputs copied, the camera temperatures converted, finish_step(). Measured on the optical
+// engine's model (order 200, 28 773 correction coefficients, 100 phases): the commit took
+// ~20 µs, the corrections ~15 of them, before they were phased; the weights keep the phases
+// within ~1 µs of each other.
 namespace {
-constexpr int kPhaseSegments = 6;
-constexpr int kSegNewState = 3;  // the first segment at z⁺ (z⁺ is formed on entering it)
+constexpr int kPhaseSegments = 8;
+constexpr int kSegNewState = 3;    // the first segment at z⁺ (z⁺ is formed on entering it)
+constexpr int kSegNodeTemps = 6;   // node temperatures from the node rows (after segment 3)
+constexpr int kSegStressCorr = 7;  // stress corrections (after segments 5 and 6)
+constexpr std::size_t kConvertWork = 16;
+constexpr std::size_t kCorrectionWork = 6;
 }  // namespace
 
 std::size_t SapphireRiskModel::segment_rows(int seg) const noexcept {
@@ -364,13 +377,28 @@ std::size_t SapphireRiskModel::segment_rows(int seg) const noexcept {
       return node_v_.size();
     case 4:
       return cam_t_.size();
-    default:
+    case 5:
       return stress_.size();
+    case kSegNodeTemps:
+      return kConvertWork;
+    default:  // per stress point: its coefficients (the mean count) and the principal stress
+      return sigma1_.empty()
+                 ? 0
+                 : kConvertWork + kCorrectionWork * view_.stress_corr_node.size() / sigma1_.size();
   }
 }
 
 std::size_t SapphireRiskModel::segment_cols(int seg) const noexcept {
-  return seg == 2 ? u_.size() : z_.size();
+  switch (seg) {
+    case 2:
+      return u_.size();
+    case kSegNodeTemps:
+      return node_v_.size();
+    case kSegStressCorr:
+      return sigma1_.size();
+    default:
+      return z_.size();
+  }
 }
 
 SapphireStatus SapphireRiskModel::begin_phased_step(
@@ -413,6 +441,7 @@ SapphireStatus SapphireRiskModel::begin_phased_step(
   std::fill(phase_node_v_.begin(), phase_node_v_.end(), 0.0);
   std::fill(phase_cam_v_.begin(), phase_cam_v_.end(), 0.0);
   std::fill(phase_stress_.begin(), phase_stress_.end(), 0.0);
+  phase_in_range_ = true;
   phase_work_total_ = 0;
   for (int seg = 0; seg < kPhaseSegments; ++seg) {
     phase_work_total_ += segment_rows(seg) * segment_cols(seg);
@@ -475,8 +504,18 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
       case 4:
         mat_vec_columns(view_.camera_output, rows, phase_z_, phase_col_, j1, phase_cam_v_.data());
         break;
-      default:
+      case 5:
         mat_vec_columns(view_.stress_output, rows, phase_z_, phase_col_, j1, phase_stress_.data());
+        break;
+      case kSegNodeTemps:
+        for (std::size_t i = phase_col_; i < j1; ++i) {
+          phase_node_t_[i] = to_t(view_.reference_temp_K + phase_node_v_[i], phase_in_range_);
+        }
+        break;
+      default:
+        correct_stress_rows(phase_node_t_, phase_node_v_, 3 * phase_col_, 3 * j1,
+                            phase_stress_.data());
+        principal_stresses(phase_stress_, phase_col_, j1, phase_sigma1_.data());
         break;
     }
     phase_work_done_ += (j1 - phase_col_) * rows;
@@ -507,7 +546,19 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
   }
   z_.swap(phase_z_);
   std::copy(phase_u_.begin(), phase_u_.begin() + view_.zone_count, u_.begin());  // as step()
-  result = finish_step(update_outputs_from(phase_node_v_, phase_cam_v_, phase_stress_));
+  // update_outputs_from()'s results, its node and stress work done by the segments.
+  bool in_range = phase_in_range_;
+  std::copy(phase_node_v_.begin(), phase_node_v_.end(), node_v_.begin());
+  std::copy(phase_node_t_.begin(), phase_node_t_.end(), node_t_.begin());
+  const double t_ref = view_.reference_temp_K;
+  for (std::size_t i = 0; i < cam_t_.size(); ++i) {
+    cam_t_[i] = to_t(t_ref + phase_cam_v_[i], in_range);
+  }
+  if (!stress_.empty()) {
+    std::copy(phase_stress_.begin(), phase_stress_.end(), stress_.begin());
+    std::copy(phase_sigma1_.begin(), phase_sigma1_.end(), sigma1_.begin());
+  }
+  result = finish_step(in_range);
   return true;
 }
 
@@ -578,21 +629,36 @@ bool SapphireRiskModel::update_outputs_from(std::span<const double> node_v,
   for (std::size_t i = 0; i < cam_t_.size(); ++i) cam_t_[i] = to_t(t_ref + cam_v[i], in_range);
   if (!stress_.empty()) {
     if (stress.data() != stress_.data()) std::copy(stress.begin(), stress.end(), stress_.begin());
-    for (std::size_t row = 0; row < stress_.size(); ++row) {
-      double corr = 0.0;
-      for (auto e = sz(view_.stress_corr_row_begin[row]);
-           e < sz(view_.stress_corr_row_begin[row + 1]); ++e) {
-        const auto k = sz(view_.stress_corr_node[e]);
-        corr += view_.stress_corr_Pa_per_K[e] * (node_t_[k] - (t_ref + node_v_[k]));
-      }
-      stress_[row] += view_.stress_offset_Pa[row] + corr;
-    }
-    for (std::size_t p = 0; p < sigma1_.size(); ++p) {
-      const double a = stress_[3 * p], b = stress_[3 * p + 1], t = stress_[3 * p + 2];
-      sigma1_[p] = 0.5 * (a + b) + std::hypot(0.5 * (a - b), t);
-    }
+    correct_stress_rows(node_t_, node_v_, 0, stress_.size(), stress_.data());
+    principal_stresses(stress_, 0, sigma1_.size(), sigma1_.data());
   }
   return in_range;
+}
+
+// The stress rows [r0, r1) of the linear outputs corrected for the transform's nonlinearity:
+// the offset plus Σ_e c_e (T_k − (T_ref + V_k)) over the row's sparse coefficients.
+void SapphireRiskModel::correct_stress_rows(std::span<const double> node_t,
+                                            std::span<const double> node_v, std::size_t r0,
+                                            std::size_t r1, double* stress) const noexcept {
+  const double t_ref = view_.reference_temp_K;
+  for (std::size_t row = r0; row < r1; ++row) {
+    double corr = 0.0;
+    for (auto e = sz(view_.stress_corr_row_begin[row]);
+         e < sz(view_.stress_corr_row_begin[row + 1]); ++e) {
+      const auto k = sz(view_.stress_corr_node[e]);
+      corr += view_.stress_corr_Pa_per_K[e] * (node_t[k] - (t_ref + node_v[k]));
+    }
+    stress[row] += view_.stress_offset_Pa[row] + corr;
+  }
+}
+
+// σ₁ of the stress points [p0, p1) from their (σ_a, σ_b, τ_ab) rows.
+void SapphireRiskModel::principal_stresses(std::span<const double> stress, std::size_t p0,
+                                           std::size_t p1, double* sigma1) noexcept {
+  for (std::size_t p = p0; p < p1; ++p) {
+    const double a = stress[3 * p], b = stress[3 * p + 1], t = stress[3 * p + 2];
+    sigma1[p] = 0.5 * (a + b) + std::hypot(0.5 * (a - b), t);
+  }
 }
 
 bool SapphireRiskModel::update_risk(bool in_range) noexcept {

@@ -229,13 +229,18 @@ TEST(SapphireRisk, CorrectionAppliesTheGainToTransformedInnovations) {
 }
 
 // A correction folded into a phased step (what the real-time loop does with an IR frame) is
-// correct() followed by step(): bit-identical state, node temperatures, heating rates and
-// risk, for any number of phases — 100 is the default 10 ms model at the 10 kHz loop, more
-// phases than this small view has products, so most do no work; all zones invalid: the
-// plain step; wrong sizes refused.
+// correct() followed by step(): bit-identical state, node, camera and stress outputs, heating
+// rates and risk, for any number of phases — 100 is the default 10 ms model at the 10 kHz
+// loop, more phases than this small view has products, so most do no work; all zones
+// invalid: the plain step; wrong sizes refused. The stress rows carry nonlinearity
+// corrections (the phased step forms them in their own segment; with slope 2 the transform
+// is not the identity and they are not zero).
 TEST(SapphireRisk, PhasedStepWithCorrectionIsCorrectThenStep) {
   for (double slope : {1.0, 2.0}) {
     ViewData d = small_view(slope);
+    d.corr_begin = {0, 2, 3, 4};
+    d.corr_node = {0, 2, 1, 3};
+    d.corr_value = {2e5, -1e5, 3e5, 5e4};
     const std::vector<double> u{1000.0}, u2{1500.0};
     const std::vector<double> y{kRef_K + 0.1 / slope + 1.0, kRef_K + 0.2 / slope - 1.0};
     for (int phases : {1, 3, 7, 100}) {
@@ -266,6 +271,16 @@ TEST(SapphireRisk, PhasedStepWithCorrectionIsCorrectThenStep) {
         EXPECT_TRUE(same(a.state(), b.state())) << phases;
         EXPECT_TRUE(same(a.node_temperatures_K(), b.node_temperatures_K())) << phases;
         EXPECT_TRUE(same(a.heating_rates_K_per_s(), b.heating_rates_K_per_s())) << phases;
+        EXPECT_TRUE(same(a.camera_temperatures_K(), b.camera_temperatures_K())) << phases;
+        EXPECT_TRUE(same(a.stresses_Pa(), b.stresses_Pa())) << phases;
+        EXPECT_TRUE(same(a.principal_stresses_Pa(), b.principal_stresses_Pa())) << phases;
+        if (slope != 1.0) {  // the corrections are in the stresses compared
+          const ViewData no_corr = small_view(slope);
+          SapphireRiskModel plain(no_corr.view()), with(d.view());
+          ASSERT_EQ(plain.step(u), SapphireStatus::kOk);
+          ASSERT_EQ(with.step(u), SapphireStatus::kOk);
+          EXPECT_NE(plain.stresses_Pa()[0], with.stresses_Pa()[0]);
+        }
         EXPECT_EQ(std::bit_cast<std::uint64_t>(a.risk().index),
                   std::bit_cast<std::uint64_t>(b.risk().index));
       }
