@@ -294,8 +294,8 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   cell_rate_.assign(cells, 0.0);
   cell_T_.assign(cells, std::numeric_limits<double>::quiet_NaN());  // no rate set yet
   bore_wear_.assign(cells, 0.0);
-  for (auto* v : {&x_, &r_, &q_, &y_, &dh_, &tmp_}) v->setZero(n_);
-  for (auto* v : {&kf_, &zf_, &pf_, &qf_, &yf_, &tf_, &dhf_}) v->setZero(n_);
+  for (auto* v : {&x_, &r_, &q_, &y_, &dh_, &tmp_, &sdh_, &y_x_, &y_try_}) v->setZero(n_);
+  for (auto* v : {&kf_, &zf_, &pf_, &qf_, &yf_, &tf_, &dhf_, &syf_, &sdhf_}) v->setZero(n_);
   z_ring_ = model.geo_.top_ring_tdc_z_m;
 }
 
@@ -709,8 +709,9 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   if (set.coupled) {
     const double scale = std::max(f_r, 1.0);
     const double sigma = t.sigma_m;
-    // F_L, stiffness and G at the films `hh` (into f_l_, k_, y_, r_); returns the merit.
-    auto evaluate = [&](const Eigen::VectorXd& hh) noexcept {
+    // F_L, stiffness and G at the films `hh` (into f_l_, k_, y_, r_); returns the merit. The
+    // elastic reaction y = S(hh − d) is formed here (N² in double), or given (`y_hh`).
+    auto evaluate = [&](const Eigen::VectorXd& hh, const Eigen::VectorXd* y_hh) noexcept {
       for (int i = 0; i < n_; ++i) {
         // The node's last evaluation (every node is evaluated in (a) this step, so it is
         // this step's): its loads moved along their tangents within its linear band
@@ -727,7 +728,11 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         k_[i] = std::max(-last_[i].d_load_d_h, kStiffnessFloor * scale / hh[i]);
         tmp_[i] = hh[i] - d_[i];
       }
-      y_.noalias() = m_.stiff_ * tmp_;
+      if (y_hh != nullptr) {
+        y_ = *y_hh;
+      } else {
+        y_.noalias() = m_.stiff_ * tmp_;
+      }
       double merit = 0.0;
       for (int i = 0; i < n_; ++i) {
         r_[i] = f_l_[i] - f_r - y_[i];
@@ -741,7 +746,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       return merit;
     };
     for (int i = 0; i < n_; ++i) x_[i] = h_[i];
-    double merit = evaluate(x_);
+    double merit = evaluate(x_, nullptr);
     bool coupled_ok = merit <= set.coupling_tolerance;
     for (int it = 0; it < set.max_coupling_iterations && !coupled_ok; ++it) {
       ++coupling_its_;
@@ -760,18 +765,20 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         dst.noalias() = m_.modes_f_ * qf_;
       };
       dhf_.setZero();
+      sdhf_.setZero();
       for (int i = 0; i < n_; ++i) zf_[i] = static_cast<float>(r_[i]);  // CG residual
       precondition(zf_, pf_);
       float rz = zf_.dot(pf_);
       const float r0_sq = zf_.squaredNorm();
       yf_ = pf_;  // search direction
       for (int cg = 0; cg < set.cg_iterations; ++cg) {
-        tf_.noalias() = m_.stiff_f_ * yf_;
-        tf_ += kf_.cwiseProduct(yf_);
+        syf_.noalias() = m_.stiff_f_ * yf_;
+        tf_ = syf_ + kf_.cwiseProduct(yf_);
         const float pap = yf_.dot(tf_);
         if (!(pap > 0.0f) || !std::isfinite(pap)) break;
         const float a = rz / pap;
         dhf_ += a * yf_;
+        sdhf_ += a * syf_;  // S δ alongside δ: the trials' reactions without an N² product
         if (cg + 1 == set.cg_iterations) break;
         zf_ -= a * tf_;
         // Solved to the accuracy two iterations give (~10⁻²) already: the preconditioner is
@@ -782,7 +789,15 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         yf_ = pf_ + (rz_new / rz) * yf_;
         rz = rz_new;
       }
-      for (int i = 0; i < n_; ++i) dh_[i] = static_cast<double>(dhf_[i]);
+      for (int i = 0; i < n_; ++i) {
+        dh_[i] = static_cast<double>(dhf_[i]);
+        sdh_[i] = static_cast<double>(sdhf_[i]);
+      }
+      // The trials' elastic reactions S(x + αδ − d) = y(x) + α Sδ: Sδ from the CG's own products
+      // (single precision: relative 10⁻⁷ of the step's reaction change, ≲ 10⁻¹⁰ F_R, against
+      // the 10⁻⁴ tolerance), one N² product in double less per trial. Each step's first merit
+      // is formed in full, and the carried reaction y + r = F_L − F_R does not depend on y.
+      y_x_ = y_;
       // A film at most halves or doubles per iteration; a film above σ does not jump it
       // (at most half way there) — the local solve has chosen the branch.
       double alpha = 1.0;
@@ -799,7 +814,8 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       bool moved = false;
       for (int ls = 0; ls < 5 && !moved; ++ls, alpha *= 0.5) {
         q_ = x_ + alpha * dh_;
-        const double m_try = evaluate(q_);
+        y_try_ = y_x_ + alpha * sdh_;
+        const double m_try = evaluate(q_, &y_try_);
         if (m_try < merit) {
           x_ = q_;
           merit = m_try;
@@ -807,7 +823,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         }
       }
       if (!moved) {  // restore the state of x_ in f_l_, k_, y_, r_
-        merit = evaluate(x_);
+        merit = evaluate(x_, &y_x_);
         break;
       }
       coupled_ok = merit <= set.coupling_tolerance;
