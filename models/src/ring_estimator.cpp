@@ -348,7 +348,8 @@ void RingEstimator::refresh_rates(std::span<const double> t_K) noexcept {
       const std::size_t c = static_cast<std::size_t>(i) * m_cells_ + k;
       // The rate is a function of the temperature alone: an unchanged temperature (the
       // thermal model updates every 10 ms, the rows cycle every 12 steps) keeps the cell as
-      // it is — the same rate, no exponential, and no rebasing of its lazy film.
+      // it is — the same rate without its table lookup (an exponential), and its lazy film not
+      // rebased (the same film, rounded once instead of at every rebase).
       if (t_K[c] == cell_T_[c]) continue;
       cell_T_[c] = t_K[c];
       cell_film_[c] = film_now(c);  // the old rate up to now, the new one from now on
@@ -693,9 +694,9 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // (max_coupling_iterations ≥ 1), so R stays within it of S(h_prev − d).
   // Every node's first evaluation (at its predicted film) in one pass, then the solves from
   // them in rounds (solve_locals): the independent evaluations back to back overlap in the
-  // pipeline better than with a Newton's branches between them (bench, coupled: the one
-  // pass took the median 10.71 → 10.55 µs uncoupled; the rounds p99 / p99.9 77 / 95 → 68 / 85
-  // µs, the same films and evaluation counts).
+  // pipeline better than with a Newton's branches between them (bench: the one pass took the
+  // uncoupled median 10.71 → 10.55 µs; the rounds the coupled p99 / p99.9 77 / 95 → 68 / 85
+  // µs, with the same films and evaluation counts).
   for (int i = 0; i < n_; ++i) {
     start_node(i, h_pred_[i]);
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
@@ -755,8 +756,9 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       k_mean = std::max(k_mean, kStiffnessFloor * scale / x_.mean());
       // (K + S) δ = G by preconditioned CG, M⁻¹ = V diag(1/(k̄ + s_n)) Vᵀ, in single
       // precision: the CG only chooses the direction (two iterations leave it inexact at
-      // ~10⁻² anyway), the line search below judges it on the double-precision merit, and
-      // its five N² products cost 0.53 µs each instead of 0.90 (91 nodes, this host).
+      // ~10⁻² anyway), the line search below judges it on the merit in double (its trial
+      // reactions moved by the CG's Sδ, below), and its N² products cost 0.53 µs each
+      // instead of 0.90 (91 nodes, this host).
       const float k_mean_f = static_cast<float>(k_mean);
       for (int i = 0; i < n_; ++i) kf_[i] = static_cast<float>(k_[i]);
       auto precondition = [&](const Eigen::VectorXf& src, Eigen::VectorXf& dst) noexcept {
@@ -794,9 +796,13 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         sdh_[i] = static_cast<double>(sdhf_[i]);
       }
       // The trials' elastic reactions S(x + αδ − d) = y(x) + α Sδ: Sδ from the CG's own products
-      // (single precision: relative 10⁻⁷ of the step's reaction change, ≲ 10⁻¹⁰ F_R, against
-      // the 10⁻⁴ tolerance), one N² product in double less per trial. Each step's first merit
-      // is formed in full, and the carried reaction y + r = F_L − F_R does not depend on y.
+      // in single precision, one N² product in double less per trial. Their rounding scales
+      // with Σ|S_ij||δ_j| (S has no stiffness on a rigid δ); measured over the bench's cycle
+      // (965 coupled steps) y is within 4·10⁻⁹ F_R of S(x − d) at the end of the coupling
+      // (mean 3·10⁻¹¹), against the 10⁻⁴ tolerance. Each step's first merit is formed in full;
+      // the carried reaction y + r = F_L − F_R of a free node does not depend on y, and the
+      // nodes at a detachment limit (which carry y itself) get their rows formed in double
+      // after the coupling.
       y_x_ = y_;
       // A film at most halves or doubles per iteration; a film above σ does not jump it
       // (at most half way there) — the local solve has chosen the branch.
@@ -829,6 +835,12 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       coupled_ok = merit <= set.coupling_tolerance;
     }
     residual_ = merit;
+    if (coupling_its_ > 0) {  // the rows the limit nodes carry and output, formed in double
+      for (int i = 0; i < n_; ++i) tmp_[i] = x_[i] - d_[i];
+      for (int i = 0; i < n_; ++i) {
+        if (limit_[i] != 0) y_[i] = m_.stiff_.col(i).dot(tmp_);  // S symmetric: row = column
+      }
+    }
     for (int i = 0; i < n_; ++i) h_[i] = x_[i];
     all_converged = all_converged && coupled_ok;
   }

@@ -546,7 +546,7 @@ bool SapphireRiskModel::advance_phased_step(SapphireStatus& result) noexcept {
   }
   z_.swap(phase_z_);
   std::copy(phase_u_.begin(), phase_u_.begin() + view_.zone_count, u_.begin());  // as step()
-  // update_outputs_from()'s results, its node and stress work done by the segments.
+  // update_outputs()' results, its node and stress work done by the segments.
   bool in_range = phase_in_range_;
   std::copy(phase_node_v_.begin(), phase_node_v_.end(), node_v_.begin());
   std::copy(phase_node_t_.begin(), phase_node_t_.end(), node_t_.begin());
@@ -611,24 +611,19 @@ SapphireStatus SapphireRiskModel::correct(std::span<const double> camera_temps_K
   return all_in_range ? SapphireStatus::kOk : SapphireStatus::kOutOfTableRange;
 }
 
+// The outputs at z_: the node, camera and stress rows, the temperatures converted, the stress
+// rows corrected and the principal stresses (the phased step does the same work in segments).
 bool SapphireRiskModel::update_outputs() noexcept {
   mat_vec(view_.node_output, node_v_.size(), z_, node_v_.data(), false);
   mat_vec(view_.camera_output, cam_t_.size(), z_, innovation_.data(), false);
   if (!stress_.empty()) mat_vec(view_.stress_output, stress_.size(), z_, stress_.data(), false);
-  return update_outputs_from(node_v_, std::span<const double>(innovation_.data(), cam_t_.size()),
-                             stress_);
-}
-
-bool SapphireRiskModel::update_outputs_from(std::span<const double> node_v,
-                                            std::span<const double> cam_v,
-                                            std::span<const double> stress) noexcept {
   bool in_range = true;
   const double t_ref = view_.reference_temp_K;
-  if (node_v.data() != node_v_.data()) std::copy(node_v.begin(), node_v.end(), node_v_.begin());
   for (std::size_t i = 0; i < node_v_.size(); ++i) node_t_[i] = to_t(t_ref + node_v_[i], in_range);
-  for (std::size_t i = 0; i < cam_t_.size(); ++i) cam_t_[i] = to_t(t_ref + cam_v[i], in_range);
+  for (std::size_t i = 0; i < cam_t_.size(); ++i) {
+    cam_t_[i] = to_t(t_ref + innovation_[i], in_range);
+  }
   if (!stress_.empty()) {
-    if (stress.data() != stress_.data()) std::copy(stress.begin(), stress.end(), stress_.begin());
     correct_stress_rows(node_t_, node_v_, 0, stress_.size(), stress_.data());
     principal_stresses(stress_, 0, sigma1_.size(), sigma1_.data());
   }

@@ -109,9 +109,9 @@ struct ViewData {
   }
 };
 
-// Order 2, one zone, four node outputs, two camera zones, one stress point.
-ViewData small_view(double slope = 1.0) {
-  ViewData d(2, 1, 4, 2, 1, slope);
+// Order 2, one zone, four node outputs, two camera zones, one stress point (or `points`).
+ViewData small_view(double slope = 1.0, int points = 1) {
+  ViewData d(2, 1, 4, 2, points, slope);
   d.a(0, 0) = 0.9;
   d.a(0, 1) = 0.05;
   d.a(1, 1) = 0.8;
@@ -133,6 +133,11 @@ ViewData small_view(double slope = 1.0) {
   d.k(1, 1) = 0.25;
   d.st(0, 0) = 1e6;
   d.st(1, 1) = 1e6;
+  for (int p = 1; p < points; ++p) {  // further points: other mixes of the two coordinates
+    d.st(3 * p, 1) = 2e6 * p;
+    d.st(3 * p + 1, 0) = -1e6;
+    d.st(3 * p + 2, 0) = 5e5;
+  }
   return d;
 }
 
@@ -233,14 +238,24 @@ TEST(SapphireRisk, CorrectionAppliesTheGainToTransformedInnovations) {
 // rates and risk, for any number of phases — 100 is the default 10 ms model at the 10 kHz
 // loop, more phases than this small view has products, so most do no work; all zones
 // invalid: the plain step; wrong sizes refused. The stress rows carry nonlinearity
-// corrections (the phased step forms them in their own segment; with slope 2 the transform
-// is not the identity and they are not zero).
+// corrections (the phased step forms them in their own segment, stress point by stress point:
+// two points, so that with many phases the segment is split; with slope 2 the transform is not
+// the identity and the corrections are not zero).
 TEST(SapphireRisk, PhasedStepWithCorrectionIsCorrectThenStep) {
   for (double slope : {1.0, 2.0}) {
-    ViewData d = small_view(slope);
-    d.corr_begin = {0, 2, 3, 4};
-    d.corr_node = {0, 2, 1, 3};
-    d.corr_value = {2e5, -1e5, 3e5, 5e4};
+    ViewData d = small_view(slope, 2);
+    d.corr_begin = {0, 2, 3, 4, 5, 6, 8};
+    d.corr_node = {0, 2, 1, 3, 0, 1, 2, 3};
+    d.corr_value = {2e5, -1e5, 3e5, 5e4, -2e5, 1e5, 4e4, -3e4};
+    if (slope != 1.0) {  // the corrections are in the stresses compared
+      const ViewData no_corr = small_view(slope, 2);
+      SapphireRiskModel plain(no_corr.view()), with(d.view());
+      const std::vector<double> flux{1000.0};
+      ASSERT_EQ(plain.step(flux), SapphireStatus::kOk);
+      ASSERT_EQ(with.step(flux), SapphireStatus::kOk);
+      EXPECT_NE(plain.stresses_Pa()[0], with.stresses_Pa()[0]);
+      EXPECT_NE(plain.stresses_Pa()[3], with.stresses_Pa()[3]);
+    }
     const std::vector<double> u{1000.0}, u2{1500.0};
     const std::vector<double> y{kRef_K + 0.1 / slope + 1.0, kRef_K + 0.2 / slope - 1.0};
     for (int phases : {1, 3, 7, 100}) {
@@ -274,13 +289,6 @@ TEST(SapphireRisk, PhasedStepWithCorrectionIsCorrectThenStep) {
         EXPECT_TRUE(same(a.camera_temperatures_K(), b.camera_temperatures_K())) << phases;
         EXPECT_TRUE(same(a.stresses_Pa(), b.stresses_Pa())) << phases;
         EXPECT_TRUE(same(a.principal_stresses_Pa(), b.principal_stresses_Pa())) << phases;
-        if (slope != 1.0) {  // the corrections are in the stresses compared
-          const ViewData no_corr = small_view(slope);
-          SapphireRiskModel plain(no_corr.view()), with(d.view());
-          ASSERT_EQ(plain.step(u), SapphireStatus::kOk);
-          ASSERT_EQ(with.step(u), SapphireStatus::kOk);
-          EXPECT_NE(plain.stresses_Pa()[0], with.stresses_Pa()[0]);
-        }
         EXPECT_EQ(std::bit_cast<std::uint64_t>(a.risk().index),
                   std::bit_cast<std::uint64_t>(b.risk().index));
       }

@@ -39,12 +39,13 @@
 //     diag(1/(k̄ + s_n)) Vᵀ (S = V diag(s) Vᵀ, k̄ = mean K), which is exact for a uniform film
 //     stiffness, and a backtracking line search on max|G_i|/F_R. The CG stops once its residual
 //     falls to 10⁻² of the first (the accuracy two iterations give; a near-uniform ring needs one).
-//     Cost per coupled iteration: N section evaluations and one S·x per trial, per CG iteration
-//     one S·x and two V products (N² each). Nodes at a detachment limit are held there (any load
-//     in the jump is an equilibrium, as in the section). A coupled trial film within the linear
-//     band of the node's last evaluation moves that evaluation along its tangents instead of
-//     evaluating again, and so do the outputs at the films (reduced_section reports every
-//     output with its h-derivative);
+//     Cost: one S·x in double per step (the first merit); per coupled iteration N section
+//     evaluations per trial (its reactions moved by the CG's own S·δ, ring_estimator.cpp), per
+//     CG iteration one S·x and two V products (N² each, single precision). Nodes at a detachment
+//     limit are held there (any load in the jump is an equilibrium, as in the section). A coupled
+//     trial film within the linear band of the node's last evaluation moves that evaluation along
+//     its tangents instead of evaluating again, and so do the outputs at the films (reduced_section
+//     reports every output with its h-derivative);
 //  4. regime (§3.4) from the load shares and the attachment point, friction (viscous from the
 //     tables + μ_b F_a) and friction power, Archard wear (eq. 1) on the asperity load, booked
 //     on the bore cells under the face [z, z + b] and on the ring.

@@ -199,13 +199,14 @@ class SapphireRiskModel {
   /// and does no product; each advance_phased_step() does the next 1/phases of the work:
   /// A_d z, B_d u, then the node, camera and stress rows at the new state, column range by
   /// column range (work ∝ rows × columns), then the node temperatures and the stress rows'
-  /// nonlinearity corrections, row range by row range, into phase buffers; the call that
-  /// does the last phase converts the camera zones, commits the new state and outputs, sets
-  /// `result` to what step() would have returned and returns true. Until then state(), the outputs
-  /// and risk() are those before the step. The arithmetic is step()'s, in step()'s order:
-  /// bit-identical results. A new begin_phased_step() abandons an unfinished one. step(),
-  /// correct(), reset() and set_state() must not be called while a phased step is pending
-  /// (phased_step_pending(); they would be overwritten at its commit). noexcept, no allocation.
+  /// nonlinearity corrections, node range by node range and stress point by stress point,
+  /// into phase buffers; the call that does the last phase converts the camera zones, commits
+  /// the new state and outputs, sets `result` to what step() would have returned and returns
+  /// true. Until then state(), the outputs and risk() are those before the step. The arithmetic is
+  /// step()'s, in step()'s order: bit-identical results. A new begin_phased_step() abandons an
+  /// unfinished one. step(), correct(), reset() and set_state() must not be called while a phased
+  /// step is pending (phased_step_pending(); they would be overwritten at its commit). noexcept, no
+  /// allocation.
   ///
   /// With camera zone temperatures (camera_count values and flags, as correct()), the phased
   /// step is correct() followed by step(), bit-identical to that pair: begin forms the
@@ -243,9 +244,7 @@ class SapphireRiskModel {
   [[nodiscard]] std::span<const double> camera_temperatures_K() const noexcept { return cam_t_; }
 
  private:
-  bool update_outputs() noexcept;  // from z_; false if a table range was left
-  bool update_outputs_from(std::span<const double> node_v, std::span<const double> cam_v,
-                           std::span<const double> stress) noexcept;  // products given
+  bool update_outputs() noexcept;                      // from z_; false if a table range was left
   SapphireStatus finish_step(bool in_range) noexcept;  // heating rates and risk after a step
   void correct_stress_rows(std::span<const double> node_t, std::span<const double> node_v,
                            std::size_t r0, std::size_t r1, double* stress) const noexcept;
@@ -270,7 +269,7 @@ class SapphireRiskModel {
   // Phased step (begin_phased_step): the products at the new state and the cursor.
   std::vector<double> phase_z_, phase_bu_, phase_node_v_, phase_cam_v_, phase_stress_, phase_u_;
   std::vector<double> phase_node_t_, phase_sigma1_;  // node temperatures, σ₁ at the new state
-  bool phase_in_range_{true};  // … and whether their conversions stayed in range
+  bool phase_in_range_{true};  // … and whether the node conversions stayed in range
   // A correction folded into the phased step: the corrected state, V at the surface nodes.
   std::vector<double> corr_z_, corr_v_;
   bool corr_pending_{false};
