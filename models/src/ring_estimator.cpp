@@ -294,7 +294,7 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   cell_rate_.assign(cells, 0.0);
   cell_T_.assign(cells, std::numeric_limits<double>::quiet_NaN());  // no rate set yet
   bore_wear_.assign(cells, 0.0);
-  for (auto* v : {&x_, &r_, &q_, &y_, &dh_, &tmp_, &sdh_, &y_x_, &y_try_}) v->setZero(n_);
+  for (auto* v : {&x_, &r_, &q_, &y_, &dh_, &tmp_, &y_x_}) v->setZero(n_);
   for (auto* v : {&kf_, &zf_, &pf_, &qf_, &yf_, &tf_, &dhf_, &syf_, &sdhf_}) v->setZero(n_);
   z_ring_ = model.geo_.top_ring_tdc_z_m;
 }
@@ -710,9 +710,10 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   if (set.coupled) {
     const double scale = std::max(f_r, 1.0);
     const double sigma = t.sigma_m;
-    // F_L, stiffness and G at the films `hh` (into f_l_, k_, y_, r_); returns the merit. The
-    // elastic reaction y = S(hh − d) is formed here (N² in double), or given (`y_hh`).
-    auto evaluate = [&](const Eigen::VectorXd& hh, const Eigen::VectorXd* y_hh) noexcept {
+    // F_L, stiffness and G at the films `hh` (into f_l_, k_, r_); returns the merit. The
+    // elastic reaction y_ = S(hh − d) is formed here (`form_y`: N² in double) or set by the
+    // caller.
+    auto evaluate = [&](const Eigen::VectorXd& hh, bool form_y) noexcept {
       for (int i = 0; i < n_; ++i) {
         // The node's last evaluation (every node is evaluated in (a) this step, so it is
         // this step's): its loads moved along their tangents within its linear band
@@ -727,11 +728,9 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         }
         f_l_[i] = extrapolated_load(last_[i], hh[i] - last_h_[i]);
         k_[i] = std::max(-last_[i].d_load_d_h, kStiffnessFloor * scale / hh[i]);
-        tmp_[i] = hh[i] - d_[i];
       }
-      if (y_hh != nullptr) {
-        y_ = *y_hh;
-      } else {
+      if (form_y) {
+        for (int i = 0; i < n_; ++i) tmp_[i] = hh[i] - d_[i];
         y_.noalias() = m_.stiff_ * tmp_;
       }
       double merit = 0.0;
@@ -747,7 +746,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       return merit;
     };
     for (int i = 0; i < n_; ++i) x_[i] = h_[i];
-    double merit = evaluate(x_, nullptr);
+    double merit = evaluate(x_, true);
     bool coupled_ok = merit <= set.coupling_tolerance;
     for (int it = 0; it < set.max_coupling_iterations && !coupled_ok; ++it) {
       ++coupling_its_;
@@ -791,10 +790,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         yf_ = pf_ + (rz_new / rz) * yf_;
         rz = rz_new;
       }
-      for (int i = 0; i < n_; ++i) {
-        dh_[i] = static_cast<double>(dhf_[i]);
-        sdh_[i] = static_cast<double>(sdhf_[i]);
-      }
+      for (int i = 0; i < n_; ++i) dh_[i] = static_cast<double>(dhf_[i]);
       // The trials' elastic reactions S(x + αδ − d) = y(x) + α Sδ: Sδ from the CG's own products
       // in single precision, one N² product in double less per trial. Their rounding scales
       // with Σ|S_ij||δ_j| (S has no stiffness on a rigid δ); measured over the bench's cycle
@@ -820,8 +816,8 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       bool moved = false;
       for (int ls = 0; ls < 5 && !moved; ++ls, alpha *= 0.5) {
         q_ = x_ + alpha * dh_;
-        y_try_ = y_x_ + alpha * sdh_;
-        const double m_try = evaluate(q_, &y_try_);
+        y_ = y_x_ + alpha * sdhf_.cast<double>();
+        const double m_try = evaluate(q_, false);
         if (m_try < merit) {
           x_ = q_;
           merit = m_try;
@@ -829,7 +825,8 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
         }
       }
       if (!moved) {  // restore the state of x_ in f_l_, k_, y_, r_
-        merit = evaluate(x_, &y_x_);
+        y_ = y_x_;
+        merit = evaluate(x_, false);
         break;
       }
       coupled_ok = merit <= set.coupling_tolerance;

@@ -295,8 +295,8 @@ class RingEstimator {
   double time_s_{0.0}, z_ring_{0.0}, v_{0.0}, f_r_{0.0}, residual_{0.0}, total_power_{0.0};
   int evaluations_{0}, coupling_its_{0};
   // Coupling workspace.
-  Eigen::VectorXd x_, r_, q_, y_, dh_, tmp_, sdh_, y_x_, y_try_;    // sdh_: S·dh_
-  Eigen::VectorXf kf_, zf_, pf_, qf_, yf_, tf_, dhf_, syf_, sdhf_;  // the CG's (single precision)
+  Eigen::VectorXd x_, r_, q_, y_, dh_, tmp_, y_x_;  // y_x_: y_ at x_ during the line search
+  Eigen::VectorXf kf_, zf_, pf_, qf_, yf_, tf_, dhf_, syf_, sdhf_;  // the CG's; sdhf_ = S·dhf_
 };
 
 }  // namespace ringguard::models
