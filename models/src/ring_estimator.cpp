@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 namespace ringguard::models {
 
@@ -186,7 +187,7 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
   require(finite_positive(tables_.curvature_per_m), "tables.curvature_per_m must be > 0");
   if (error_.empty()) error_ = check_face(tables_.upstroke, "tables.upstroke");
   if (error_.empty()) error_ = check_face(tables_.downstroke, "tables.downstroke");
-  if (error_.empty()) {  // the axes' divisions once, here, instead of per lookup
+  if (error_.empty()) {  // the axes' divisions and searches once, here, instead of per lookup
     AxisView* axes[8] = {&tables_.upstroke.film,   &tables_.upstroke.supply,
                          &tables_.upstroke.gas,    &tables_.upstroke.squeeze,
                          &tables_.downstroke.film, &tables_.downstroke.supply,
@@ -194,6 +195,10 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
     for (int k = 0; k < 8; ++k) {
       inv_width_[k] = inverse_widths(*axes[k]);
       axes[k]->inv_width = inv_width_[k];
+      AxisIndex index = cell_index(*axes[k]);
+      cell_index_[k] = std::move(index.cells);
+      axes[k]->index = cell_index_[k];
+      axes[k]->index_scale = index.scale;
     }
   }
   for (const UniformTableView* t : {&tables_.asperity, &tables_.viscosity, &tables_.evaporation}) {

@@ -17,7 +17,7 @@ AxisView axis(const std::vector<double>& v, const char* name, const char* unit) 
       uniform = std::abs(v[i] - (v.front() + d * static_cast<double>(i))) <= 1e-12 * std::abs(d);
     }
   }
-  return {std::span<const double>(v), uniform, name, unit, {}};
+  return {std::span<const double>(v), uniform, name, unit, {}, {}, 0.0};
 }
 
 FaceTableView face_view(const RingTables::Face& f) noexcept {
@@ -49,6 +49,14 @@ struct Cell {
     const int i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
     return {i, (x - v[i]) * inv, inv};
   }
+  if (!a.index.empty()) {  // from the cell of x's bin's lower edge to x's: the last node ≤ x
+    const int bins = static_cast<int>(a.index.size());
+    int i = a.index[std::min(static_cast<int>((x - v[0]) * a.index_scale), bins - 1)];
+    while (i > 0 && v[i] > x) --i;  // only if the bin's rounding put x just below its edge
+    while (i < n - 2 && v[i + 1] <= x) ++i;
+    const double inv_d = a.inv_width.empty() ? 1.0 / (v[i + 1] - v[i]) : a.inv_width[i];
+    return {i, (x - v[i]) * inv_d, inv_d};
+  }
   // The last node ≤ x (v[0] < x < v[n−1] here): the count of interior nodes ≤ x. The compares
   // are independent of each other (a bisection's are a chain of dependent loads), branch-free,
   // two per vector; the face axes this serves have 17 and 25 nodes.
@@ -78,6 +86,23 @@ std::vector<double> inverse_widths(const AxisView& a) {
   std::vector<double> inv(n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) inv[i] = 1.0 / (v[i + 1] - v[i]);
   return inv;
+}
+
+AxisIndex cell_index(const AxisView& a) {
+  const std::size_t n = a.nodes.size();
+  if (n < 2 || a.uniform) return {};
+  const double* v = a.nodes.data();
+  const int bins = static_cast<int>(std::min<std::size_t>(16 * (n - 1), 1024));
+  AxisIndex out;
+  out.scale = bins / (v[n - 1] - v[0]);
+  out.cells.resize(static_cast<std::size_t>(bins));
+  int i = 0;
+  for (int b = 0; b < bins; ++b) {
+    const double edge = v[0] + b / out.scale;
+    while (i < static_cast<int>(n) - 2 && v[i + 1] <= edge) ++i;
+    out.cells[static_cast<std::size_t>(b)] = i;
+  }
+  return out;
 }
 
 RingTablesView RingTables::view() const noexcept {

@@ -749,7 +749,7 @@ struct ArtefactBuilder {
   Failure bind_ring() {
     auto& t = a->ring_;
     const auto axis = [this](const std::string& p, bool uniform, const char* name) {
-      return models::AxisView{get(p).f64, uniform, name, "1", {}};
+      return models::AxisView{get(p).f64, uniform, name, "1", {}, {}, 0.0};
     };
     for (const bool up : {true, false}) {
       const std::string g = up ? "/ring/upstroke" : "/ring/downstroke";

@@ -286,6 +286,67 @@ TEST(RingTables, FaceSampleIsTheMultilinearSumOverItsCorners) {
   EXPECT_LE(worst_load, 2e-5);
 }
 
+// The bin index of a non-uniform axis (AxisView::index, what the estimator's model sets) must
+// find the cell the node compares find — the last node ≤ x — everywhere: inside cells, at the
+// nodes and a hair either side of them, at the bins' edges and a hair below them (where the
+// bin of x rounds). Second formulation: the same samples without the index, bit for bit.
+TEST(RingTables, AxisIndexFindsTheSameCellsAsTheNodeSearch) {
+  const m::RingTablesView t = tables().view();
+  std::mt19937_64 rng = ringguard::test::test_rng();
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int checked = 0, indexed_axes = 0;
+  for (const m::FaceTableView* f : {&t.upstroke, &t.downstroke}) {
+    m::FaceTableView fast = *f;
+    m::AxisView* ax[4] = {&fast.film, &fast.supply, &fast.gas, &fast.squeeze};
+    std::vector<double> inv[4];
+    m::AxisIndex index[4];
+    for (int a = 0; a < 4; ++a) {
+      inv[a] = m::inverse_widths(*ax[a]);
+      ax[a]->inv_width = inv[a];
+      index[a] = m::cell_index(*ax[a]);
+      EXPECT_EQ(index[a].cells.empty(), ax[a]->uniform || ax[a]->nodes.size() < 2) << a;
+      ax[a]->index = index[a].cells;
+      ax[a]->index_scale = index[a].scale;
+      if (!index[a].cells.empty()) ++indexed_axes;
+    }
+    for (int a = 2; a < 4; ++a) {  // G and Ŝ: the cubic axes
+      const std::span<const double> v = ax[a]->nodes;
+      std::vector<double> xs;
+      for (const double node : v) {
+        xs.push_back(node);
+        xs.push_back(std::nextafter(node, -INFINITY));
+        xs.push_back(std::nextafter(node, INFINITY));
+      }
+      for (std::size_t b = 0; b < index[a].cells.size(); ++b) {
+        const double edge = v.front() + static_cast<double>(b) / index[a].scale;
+        xs.push_back(edge);
+        xs.push_back(std::nextafter(edge, -INFINITY));
+      }
+      for (int k = 0; k < 2000; ++k) xs.push_back(v.front() + u01(rng) * (v.back() - v.front()));
+      for (const double x : xs) {
+        double at[4] = {0.3 * (f->film.nodes.front() + f->film.nodes.back()), 0.37, 0.21, -0.13};
+        at[a] = x;
+        const m::FaceSample ref = m::sample_face(*f, at[0], at[1], at[2], at[3]);
+        const m::FaceSample got = m::sample_face(fast, at[0], at[1], at[2], at[3]);
+        bool same = true;
+        for (int q = 0; q < m::kFaceQuantities; ++q) {
+          same = same && ref.q[q] == got.q[q] && ref.d_dX[q] == got.d_dX[q] &&
+                 ref.d_deta[q] == got.d_deta[q] && ref.d_dG[q] == got.d_dG[q] &&
+                 ref.d_dS[q] == got.d_dS[q];
+        }
+        const m::ColumnSample cref = m::sample_column(*f, f->flooded_inlet, at[0], at[2], at[3]);
+        const m::ColumnSample cgot =
+            m::sample_column(fast, fast.flooded_inlet, at[0], at[2], at[3]);
+        same = same && cref.value == cgot.value && cref.d_dG == cgot.d_dG && cref.d_dS == cgot.d_dS;
+        EXPECT_TRUE(same) << "axis " << a << " at " << x;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(indexed_axes, 4);  // G and Ŝ of both faces are non-uniform (cubic)
+  std::printf("axis index: %d lookups identical to the node search\n", checked);
+}
+
 // Closed form: a parabolic film h = h₀ + αx² over |x| ≤ b/2 (α = 4δ/b²) approaching at ḣ < 0
 // with p = 0 at both edges carries, from h³p' = 12μḣx,
 //   W = (3μ|ḣ|/α)·[L/(h₀h_e) + atan(L√(α/h₀))/(h₀√(h₀α)) − b/h_e²],  L = b/2, h_e = h₀ + δ.

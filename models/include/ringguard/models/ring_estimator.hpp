@@ -164,7 +164,7 @@ class RingEstimatorModel {
   /// (the offline helpers turn it into an exception). The views must outlive the model.
   RingEstimatorModel(const RingTablesView& tables, const RingEstimatorDataView& data,
                      const RingEstimatorSettings& settings = {});
-  // tables() points into the model's own inverse axis widths: neither copied nor moved.
+  // tables() points into the model's own axis widths and indices: neither copied nor moved.
   RingEstimatorModel(const RingEstimatorModel&) = delete;
   RingEstimatorModel& operator=(const RingEstimatorModel&) = delete;
 
@@ -172,7 +172,8 @@ class RingEstimatorModel {
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
   /// The tables the estimator samples: the views it was given, the face axes carrying their
-  /// inverse widths (ring_tables.hpp AxisView::inv_width; the same samples, fewer divisions).
+  /// inverse widths and bin indices (ring_tables.hpp AxisView::inv_width, AxisView::index; the
+  /// same samples, fewer divisions and compares).
   [[nodiscard]] const RingTablesView& tables() const noexcept { return tables_; }
   [[nodiscard]] const RingEstimatorGeometry& geometry() const noexcept { return geo_; }
   [[nodiscard]] const RingEstimatorSettings& settings() const noexcept { return settings_; }
@@ -184,7 +185,8 @@ class RingEstimatorModel {
  private:
   friend class RingEstimator;
   RingTablesView tables_;             // the caller's views, the face axes with inv_width_ added
-  std::vector<double> inv_width_[8];  // AxisView::inv_width of the two faces' four axes
+  std::vector<double> inv_width_[8];  // AxisView::inv_width of the two faces' four axes …
+  std::vector<int> cell_index_[8];    // … and AxisView::index
   RingEstimatorGeometry geo_;
   RingEstimatorSettings settings_;
   std::span<const double> dry_fit_, distortion_;

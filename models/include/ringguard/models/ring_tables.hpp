@@ -99,11 +99,27 @@ struct AxisView {
   /// The same quotients locate() otherwise forms per lookup, so the cells, weights and their
   /// derivatives are bit-identical either way; empty: locate() divides.
   std::span<const double> inv_width;
+  /// Optional, for a non-uniform axis, the lookup's search done beforehand (cell_index()): the
+  /// axis cut into equal bins, index_scale = bins/(last − first), index[b] the cell of bin b's
+  /// lower edge. locate() then starts from its bin's cell and steps to x's (a node or two on a
+  /// cubic axis) instead of comparing x with every node: the same cell, so bit-identical
+  /// samples; empty: locate() compares.
+  std::span<const int> index;
+  double index_scale{0.0};
 };
 
 /// The inverse widths of `a` (AxisView::inv_width), for a caller that keeps them as long as
 /// the view: n − 1 values, or one for a uniform axis; empty for an axis of < 2 nodes.
 [[nodiscard]] std::vector<double> inverse_widths(const AxisView& a);
+
+/// A non-uniform axis's bin index (AxisView::index and index_scale), for a caller that keeps
+/// it as long as the view: 16 bins per cell (at most 1024); empty for a uniform axis or one of
+/// < 2 nodes (locate() divides there).
+struct AxisIndex {
+  std::vector<int> cells;
+  double scale{0.0};
+};
+[[nodiscard]] AxisIndex cell_index(const AxisView& a);
 
 /// One ring face (the face's leading edge: upstroke = top edge leads, downstroke = bottom).
 struct FaceTableView {
