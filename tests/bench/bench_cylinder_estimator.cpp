@@ -12,7 +12,9 @@
 // Each run: 3 warm-up cycles, then ≥ 100 000 steps at 10 kHz through consecutive crank angles
 // (1500 rpm: 125 cycles), each step timed alone (steady_clock); percentiles and a histogram.
 // A plain program (setup builds the ring tables and two reduced thermal models: minutes):
-//   build/h-speed/tests/bench/ringguard_bench_cylinder_estimator [steps]
+//   cmake --preset release
+//   cmake --build --preset release --target ringguard_bench_cylinder_estimator
+//   build/release/tests/bench/ringguard_bench_cylinder_estimator [steps]
 #include <algorithm>
 #include <chrono>
 #include <cmath>

@@ -5,7 +5,9 @@
 // iteration is one step at the next crank angle of a 10 kHz loop at 1500 rpm, so the figures
 // cover a whole cycle's mix of strokes and dead centres; the per-step distribution is printed
 // after the run (percentiles of individually timed steps).
-//   build/h-speed/tests/bench/ringguard_bench_ring_estimator (a Release build)
+//   cmake --preset release
+//   cmake --build --preset release --target ringguard_bench_ring_estimator
+//   build/release/tests/bench/ringguard_bench_ring_estimator
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
