@@ -5,7 +5,6 @@
 #include <limits>
 #include <numbers>
 #include <string>
-#include <utility>
 
 namespace ringguard::models {
 
@@ -192,14 +191,8 @@ RingEstimatorModel::RingEstimatorModel(const RingTablesView& tables,
                          &tables_.upstroke.gas,    &tables_.upstroke.squeeze,
                          &tables_.downstroke.film, &tables_.downstroke.supply,
                          &tables_.downstroke.gas,  &tables_.downstroke.squeeze};
-    for (int k = 0; k < 8; ++k) {
-      inv_width_[k] = inverse_widths(*axes[k]);
-      axes[k]->inv_width = inv_width_[k];
-      AxisIndex index = cell_index(*axes[k]);
-      cell_index_[k] = std::move(index.cells);
-      axes[k]->index = cell_index_[k];
-      axes[k]->index_scale = index.scale;
-    }
+    lookups_.reserve(8);
+    for (AxisView* a : axes) lookups_.emplace_back(*a).attach(*a);
   }
   for (const UniformTableView* t : {&tables_.asperity, &tables_.viscosity, &tables_.evaporation}) {
     require(t->values.size() >= 2 && finite_positive(t->dx), "a 1-D table is empty or unordered");

@@ -44,65 +44,66 @@ struct Cell {
   const double* v = a.nodes.data();
   if (!(x > v[0])) return {0, 0.0, 0.0};  // also NaN → clamped low
   if (!(x < v[n - 1])) return {n - 2, 1.0, 0.0};
-  if (a.uniform) {  // one division (or none, inverse_widths()): the cell width is the axis's
+  if (a.uniform) {  // one division (or none, AxisLookup): the cell width is the axis's
     const double inv = a.inv_width.empty() ? (n - 1) / (v[n - 1] - v[0]) : a.inv_width[0];
     const int i = std::min(static_cast<int>((x - v[0]) * inv), n - 2);
     return {i, (x - v[i]) * inv, inv};
   }
-  if (!a.index.empty()) {  // from the cell of x's bin's lower edge to x's: the last node ≤ x
+  // The last node ≤ x (v[0] < x < v[n−1] here).
+  int i = 0;
+  if (!a.index.empty()) {  // from the cell of x's bin's lower edge to x's
     const int bins = static_cast<int>(a.index.size());
-    int i = a.index[std::min(static_cast<int>((x - v[0]) * a.index_scale), bins - 1)];
+    i = a.index[std::min(static_cast<int>((x - v[0]) * a.index_scale), bins - 1)];
     while (i > 0 && v[i] > x) --i;  // only if the bin's rounding put x just below its edge
     while (i < n - 2 && v[i + 1] <= x) ++i;
-    const double inv_d = a.inv_width.empty() ? 1.0 / (v[i + 1] - v[i]) : a.inv_width[i];
-    return {i, (x - v[i]) * inv_d, inv_d};
+  } else {
+    // The count of interior nodes ≤ x. The compares are independent of each other (a
+    // bisection's are a chain of dependent loads), branch-free, two per vector; the face axes
+    // this serves have 17 and 25 nodes.
+    using D2 = double __attribute__((vector_size(16)));
+    using L2 = long long __attribute__((vector_size(16)));
+    const D2 xx = {x, x};
+    L2 count = {0, 0};
+    int k = 1;
+    for (; k + 1 < n - 1; k += 2) {
+      D2 vk;
+      std::memcpy(&vk, v + k, sizeof vk);
+      count -= vk <= xx;  // −1 where true
+    }
+    i = static_cast<int>(count[0] + count[1]);
+    for (; k < n - 1; ++k) i += v[k] <= x ? 1 : 0;
   }
-  // The last node ≤ x (v[0] < x < v[n−1] here): the count of interior nodes ≤ x. The compares
-  // are independent of each other (a bisection's are a chain of dependent loads), branch-free,
-  // two per vector; the face axes this serves have 17 and 25 nodes.
-  using D2 = double __attribute__((vector_size(16)));
-  using L2 = long long __attribute__((vector_size(16)));
-  const D2 xx = {x, x};
-  L2 count = {0, 0};
-  int k = 1;
-  for (; k + 1 < n - 1; k += 2) {
-    D2 vk;
-    std::memcpy(&vk, v + k, sizeof vk);
-    count -= vk <= xx;  // −1 where true
-  }
-  int i = static_cast<int>(count[0] + count[1]);
-  for (; k < n - 1; ++k) i += v[k] <= x ? 1 : 0;
   const double inv_d = a.inv_width.empty() ? 1.0 / (v[i + 1] - v[i]) : a.inv_width[i];
   return {i, (x - v[i]) * inv_d, inv_d};
 }
 
 }  // namespace
 
-std::vector<double> inverse_widths(const AxisView& a) {
+AxisLookup::AxisLookup(const AxisView& a) {
   const std::size_t n = a.nodes.size();
-  if (n < 2) return {};
+  if (n < 2) return;
   const double* v = a.nodes.data();
-  if (a.uniform) return {static_cast<double>(n - 1) / (v[n - 1] - v[0])};  // as locate()
-  std::vector<double> inv(n - 1);
-  for (std::size_t i = 0; i + 1 < n; ++i) inv[i] = 1.0 / (v[i + 1] - v[i]);
-  return inv;
-}
-
-AxisIndex cell_index(const AxisView& a) {
-  const std::size_t n = a.nodes.size();
-  if (n < 2 || a.uniform) return {};
-  const double* v = a.nodes.data();
+  if (a.uniform) {
+    inv_width = {static_cast<double>(n - 1) / (v[n - 1] - v[0])};  // as locate()
+    return;
+  }
+  inv_width.resize(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) inv_width[i] = 1.0 / (v[i + 1] - v[i]);
   const int bins = static_cast<int>(std::min<std::size_t>(16 * (n - 1), 1024));
-  AxisIndex out;
-  out.scale = bins / (v[n - 1] - v[0]);
-  out.cells.resize(static_cast<std::size_t>(bins));
+  index_scale = bins / (v[n - 1] - v[0]);
+  index.resize(static_cast<std::size_t>(bins));
   int i = 0;
   for (int b = 0; b < bins; ++b) {
-    const double edge = v[0] + b / out.scale;
+    const double edge = v[0] + b / index_scale;
     while (i < static_cast<int>(n) - 2 && v[i + 1] <= edge) ++i;
-    out.cells[static_cast<std::size_t>(b)] = i;
+    index[static_cast<std::size_t>(b)] = i;
   }
-  return out;
+}
+
+void AxisLookup::attach(AxisView& a) const noexcept {
+  a.inv_width = inv_width;
+  a.index = index;
+  a.index_scale = index_scale;
 }
 
 RingTablesView RingTables::view() const noexcept {

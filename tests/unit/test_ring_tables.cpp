@@ -298,16 +298,12 @@ TEST(RingTables, AxisIndexFindsTheSameCellsAsTheNodeSearch) {
   for (const m::FaceTableView* f : {&t.upstroke, &t.downstroke}) {
     m::FaceTableView fast = *f;
     m::AxisView* ax[4] = {&fast.film, &fast.supply, &fast.gas, &fast.squeeze};
-    std::vector<double> inv[4];
-    m::AxisIndex index[4];
+    std::vector<m::AxisLookup> lookup;
+    lookup.reserve(4);
     for (int a = 0; a < 4; ++a) {
-      inv[a] = m::inverse_widths(*ax[a]);
-      ax[a]->inv_width = inv[a];
-      index[a] = m::cell_index(*ax[a]);
-      EXPECT_EQ(index[a].cells.empty(), ax[a]->uniform || ax[a]->nodes.size() < 2) << a;
-      ax[a]->index = index[a].cells;
-      ax[a]->index_scale = index[a].scale;
-      if (!index[a].cells.empty()) ++indexed_axes;
+      lookup.emplace_back(*ax[a]).attach(*ax[a]);
+      EXPECT_EQ(lookup[a].index.empty(), ax[a]->uniform || ax[a]->nodes.size() < 2) << a;
+      if (!lookup[a].index.empty()) ++indexed_axes;
     }
     for (int a = 2; a < 4; ++a) {  // G and Ŝ: the cubic axes
       const std::span<const double> v = ax[a]->nodes;
@@ -317,8 +313,8 @@ TEST(RingTables, AxisIndexFindsTheSameCellsAsTheNodeSearch) {
         xs.push_back(std::nextafter(node, -INFINITY));
         xs.push_back(std::nextafter(node, INFINITY));
       }
-      for (std::size_t b = 0; b < index[a].cells.size(); ++b) {
-        const double edge = v.front() + static_cast<double>(b) / index[a].scale;
+      for (std::size_t b = 0; b < lookup[a].index.size(); ++b) {
+        const double edge = v.front() + static_cast<double>(b) / lookup[a].index_scale;
         xs.push_back(edge);
         xs.push_back(std::nextafter(edge, -INFINITY));
       }

@@ -184,9 +184,8 @@ class RingEstimatorModel {
 
  private:
   friend class RingEstimator;
-  RingTablesView tables_;             // the caller's views, the face axes with inv_width_ added
-  std::vector<double> inv_width_[8];  // AxisView::inv_width of the two faces' four axes …
-  std::vector<int> cell_index_[8];    // … and AxisView::index
+  RingTablesView tables_;            // the caller's views, the face axes attached to lookups_
+  std::vector<AxisLookup> lookups_;  // the two faces' four axes' (AxisView::inv_width, index)
   RingEstimatorGeometry geo_;
   RingEstimatorSettings settings_;
   std::span<const double> dry_fit_, distortion_;

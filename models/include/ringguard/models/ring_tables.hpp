@@ -94,12 +94,12 @@ struct AxisView {
   bool uniform{false};            ///< nodes equally spaced (lookup by division)
   const char* name{""};           ///< e.g. "ln(h/sigma-1)"
   const char* unit{""};           ///< "1" for dimensionless
-  /// Optional, the lookup's divisions done beforehand (inverse_widths()): per cell
+  /// Optional, the lookup's divisions done beforehand (AxisLookup): per cell
   /// 1/(nodes[i+1] − nodes[i]), or for a uniform axis the one value (n − 1)/(last − first).
   /// The same quotients locate() otherwise forms per lookup, so the cells, weights and their
   /// derivatives are bit-identical either way; empty: locate() divides.
   std::span<const double> inv_width;
-  /// Optional, for a non-uniform axis, the lookup's search done beforehand (cell_index()): the
+  /// Optional, for a non-uniform axis, the lookup's search done beforehand (AxisLookup): the
   /// axis cut into equal bins, index_scale = bins/(last − first), index[b] the cell of bin b's
   /// lower edge. locate() then starts from its bin's cell and steps to x's (a node or two on a
   /// cubic axis) instead of comparing x with every node: the same cell, so bit-identical
@@ -108,18 +108,18 @@ struct AxisView {
   double index_scale{0.0};
 };
 
-/// The inverse widths of `a` (AxisView::inv_width), for a caller that keeps them as long as
-/// the view: n − 1 values, or one for a uniform axis; empty for an axis of < 2 nodes.
-[[nodiscard]] std::vector<double> inverse_widths(const AxisView& a);
-
-/// A non-uniform axis's bin index (AxisView::index and index_scale), for a caller that keeps
-/// it as long as the view: 16 bins per cell (at most 1024); empty for a uniform axis or one of
-/// < 2 nodes (locate() divides there).
-struct AxisIndex {
-  std::vector<int> cells;
-  double scale{0.0};
+/// An axis's lookup work done once (setup time): its inverse cell widths (n − 1 values, or one
+/// for a uniform axis) and, for a non-uniform axis, its bin index (16 bins per cell, at most
+/// 1024); both empty for an axis of < 2 nodes. attach() points a view of the same nodes at
+/// them (AxisView::inv_width, index, index_scale); the caller keeps this object as long as
+/// that view.
+struct AxisLookup {
+  explicit AxisLookup(const AxisView& a);
+  void attach(AxisView& a) const noexcept;
+  std::vector<double> inv_width;
+  std::vector<int> index;
+  double index_scale{0.0};
 };
-[[nodiscard]] AxisIndex cell_index(const AxisView& a);
 
 /// One ring face (the face's leading edge: upstroke = top edge leads, downstroke = bottom).
 struct FaceTableView {
