@@ -274,6 +274,8 @@ RingEstimator::RingEstimator(const RingEstimatorModel& model)
   hi_.assign(static_cast<std::size_t>(n_), -1.0);
   lo_eval_.assign(static_cast<std::size_t>(n_), ReducedSection{});
   active_.assign(static_cast<std::size_t>(n_), 0);
+  all_nodes_.resize(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) all_nodes_[static_cast<std::size_t>(i)] = i;
   visc_oor_.assign(static_cast<std::size_t>(n_), 0);
   visc_T_.assign(n, std::numeric_limits<double>::quiet_NaN());  // never equal: first lookup
   visc_mu_.assign(n, 0.0);
@@ -442,9 +444,8 @@ double RingEstimator::distortion(int i, double z) const noexcept {
 // held, as they once were, one had to close within 10⁻⁵ (2–3 evaluations per node on the
 // starved upstroke of the benchmark's cycle instead of 1–2).
 void RingEstimator::start_node(int i, double h_start) noexcept {
-  last_h_[i] = start_film(h_start, m_.tables_.sigma_m);
-  last_[i] = reduced_section(m_.tables_, cond_[i], last_h_[i]);
-  lo_[i] = -1.0;  // no bracket yet
+  last_h_[i] = start_film(h_start, m_.tables_.sigma_m);  // evaluated by the caller
+  lo_[i] = -1.0;                                         // no bracket yet
   hi_[i] = -1.0;
   limit_[i] = 0;
 }
@@ -550,11 +551,11 @@ bool RingEstimator::solve_asperity(int i) noexcept {
   return false;
 }
 
-// Step (a) for every node, from start_node()'s evaluations, in rounds: every unfinished
-// node's evaluation back to back, then every one's Newton update. A node's next film depends
-// on its own evaluation only, so the evaluations of a round are independent and overlap in
-// the pipeline, where a node's iterations one after the other are a chain of dependent
-// evaluations (each node's sequence of films is the one it would take alone).
+// Step (a) for every node, from the evaluations at start_node()'s films, in rounds: every
+// unfinished node's evaluation together (reduced_sections), then every one's Newton update. A
+// node's next film depends on its own evaluation only, so the evaluations of a round are
+// independent and overlap in the pipeline, where a node's iterations one after the other are a
+// chain of dependent evaluations (each node's sequence of films is the one it would take alone).
 bool RingEstimator::solve_locals() noexcept {
   const RingTablesView& t = m_.tables_;
   bool all = true;
@@ -568,11 +569,8 @@ bool RingEstimator::solve_locals() noexcept {
     }
   }
   for (int it = 1; it < m_.settings_.max_local_iterations && active > 0; ++it) {
-    for (int j = 0; j < active; ++j) {
-      const int i = active_[j];
-      last_h_[i] = h_[i];
-      last_[i] = reduced_section(t, cond_[i], h_[i]);
-    }
+    for (int j = 0; j < active; ++j) last_h_[active_[j]] = h_[active_[j]];
+    reduced_sections(t, cond_, h_, last_, std::span<const int>(active_.data(), active));
     int kept = 0;
     for (int j = 0; j < active; ++j) {
       const int i = active_[j];
@@ -669,6 +667,7 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
       target_[i] = f_r;
       start_node(i, 2.0 * t.sigma_m);
     }
+    reduced_sections(t, cond_, last_h_, last_, all_nodes_);
     (void)solve_locals();
     for (int i = 0; i < n_; ++i) h_prev_[i] = h_[i];
   }
@@ -691,14 +690,16 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
   // no restoring term of its own: the coupled iterations keep |G| within the tolerance
   // (max_coupling_iterations ≥ 1), so R stays within it of S(h_prev − d).
   // Every node's first evaluation (at its predicted film) in one pass, then the solves from
-  // them in rounds (solve_locals): the independent evaluations back to back overlap in the
+  // them in rounds (solve_locals): the independent evaluations together overlap in the
   // pipeline better than with a Newton's branches between them (bench: the one pass took the
   // uncoupled median 10.71 → 10.55 µs; the rounds the coupled p99 / p99.9 77 / 95 → 68 / 85
-  // µs, with the same films and evaluation counts).
+  // µs, with the same films and evaluation counts), and better still phase by phase
+  // (reduced_sections; the pass ~7.5 → ~6.2 µs, rdtsc, non-band steps).
   for (int i = 0; i < n_; ++i) {
     start_node(i, h_pred_[i]);
     target_[i] = set.coupled ? std::max(f_r + reaction_[i], 1e-3 * std::max(f_r, 1.0)) : f_r;
   }
+  reduced_sections(t, cond_, last_h_, last_, all_nodes_);
   all_converged = solve_locals() && all_converged;
   // (b) coupled Newton on G(h) = F_L(h) − F_R − S(h − d) = 0, globalised: a step is taken
   // only if it lowers the merit max|G_i|/F_R (halved up to 4 times) — the load curve has a
@@ -712,18 +713,23 @@ EstimatorStatus RingEstimator::step(const RingEstimatorInputs& in) noexcept {
     // elastic reaction y_ = S(hh − d) is formed here (`form_y`: N² in double) or set by the
     // caller.
     auto evaluate = [&](const Eigen::VectorXd& hh, bool form_y) noexcept {
+      // The node's last evaluation (every node is evaluated in (a) this step, so it is this
+      // step's): its loads moved along their tangents within its linear band (in_linear_band:
+      // the film and output gates), else a new evaluation at the trial film (the nodes that need
+      // one listed in active_, evaluated together). A node held at its detachment limit keeps
+      // the attached side's evaluation (its film is pinned; any load in the jump is an
+      // equilibrium): a trial a hair thicker would evaluate the detached side.
+      int fresh = 0;
       for (int i = 0; i < n_; ++i) {
-        // The node's last evaluation (every node is evaluated in (a) this step, so it is
-        // this step's): its loads moved along their tangents within its linear band
-        // (in_linear_band: the film and output gates), else a new evaluation at the trial film.
-        // A node held at its detachment limit keeps the attached side's evaluation (its film
-        // is pinned; any load in the jump is an equilibrium): a trial a hair thicker would
-        // evaluate the detached side.
         if (limit_[i] == 0 && !in_linear_band(last_[i], hh[i], last_h_[i], sigma)) {
-          last_[i] = reduced_section(t, cond_[i], hh[i]);
+          active_[fresh++] = i;
           last_h_[i] = hh[i];
-          ++evaluations_;
         }
+      }
+      reduced_sections(t, cond_, std::span<const double>(hh.data(), n), last_,
+                       std::span<const int>(active_.data(), fresh));
+      evaluations_ += fresh;
+      for (int i = 0; i < n_; ++i) {
         f_l_[i] = extrapolated_load(last_[i], hh[i] - last_h_[i]);
         k_[i] = std::max(-last_[i].d_load_d_h, kStiffnessFloor * scale / hh[i]);
       }

@@ -383,21 +383,45 @@ TableValue asperity_load(const RingTablesView& t, double h_m) noexcept {
   return out;
 }
 
-ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
-                               double h_m) noexcept {
-  ReducedSection out;
+namespace {
+
+// reduced_section() in three phases, so that reduced_sections() can run each over a batch of
+// nodes before the next: (1) the asperity load, the load scales and the coordinates (X, G, Ŝ);
+// (2) their cells and, where a supply limits the section, the supply coordinate η; (3) the
+// face tree and the outputs. One evaluation is a chain of ~200 dependent cycles (log, the
+// divisions, the cell search, the corner loads, the tree) of ~880 instructions, more than the
+// out-of-order window holds, so consecutive whole evaluations do not overlap; a phase of one
+// node is a fraction of that, and the phases of the nodes of a batch overlap each other. The
+// operations are those of one evaluation in the same order: a batch gives every node the bits
+// a single call gives it.
+struct Lane {
+  const FaceTableView* face;
+  bool done;  // the result is complete after phase 1 (h ≤ σ) or 2 (detached)
+  bool down;
+  double h, u, a, da, dcs, n_src, inv_n, dn, X, dX, G, dG, S, dS, eta, deta;
+  Cell cx, cg, cs, cr;
+};
+
+// Phase 1: everything up to the coordinates (X, G, Ŝ) of the face table.
+[[gnu::always_inline]] inline void section_scales(const RingTablesView& t, const NodeConditions& c,
+                                                  double h_m, Lane& l,
+                                                  ReducedSection& out) noexcept {
+  out = ReducedSection{};
   const TableValue asp = asperity_load(t, h_m);
   out.load_asperity_N_per_m = asp.value;
   out.d_load_d_h = asp.d_dx;
   out.d_asperity_d_h = asp.d_dx;
   const double sigma = t.sigma_m;
-  if (sigma > 0.0 && h_m <= sigma) {  // φx = 0: asperities only, no attached film
+  l.h = h_m;
+  l.done = sigma > 0.0 && h_m <= sigma;
+  if (l.done) {  // φx = 0: asperities only, no attached film
     out.x1_over_b = 1.0;
-    return out;
+    return;
   }
-  const bool down = c.ring_velocity_m_per_s > 0.0;
-  const FaceTableView& face = down ? t.downstroke : t.upstroke;
-  const double u = std::abs(c.ring_velocity_m_per_s);
+  l.down = c.ring_velocity_m_per_s > 0.0;
+  const FaceTableView& face = l.down ? t.downstroke : t.upstroke;
+  l.face = &face;
+  l.u = std::abs(c.ring_velocity_m_per_s);
   const double mu = c.viscosity_Pa_s;
   double hdot = c.squeeze_rate_m_per_s, dhdot = 0.0;
   if (c.time_step_s > 0.0) {
@@ -409,15 +433,16 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   const double inv_ah = 1.0 / ah;
   const double inv_sq = inv_ah / std::sqrt(ah);
   const double inv_h = 1.0 / h_m;  // divisions are the evaluation's dearest operations
-  const double a = mu * u * inv_ah;
-  const double da = -a * inv_h;
+  l.a = mu * l.u * inv_ah;
+  l.da = -l.a * inv_h;
   double cs = mu * hdot * inv_sq;
   const double dcs = -1.5 * cs * inv_h + mu * dhdot * inv_sq;
+  l.dcs = dcs;
   const double g = c.pressure_top_Pa * t.width_m;
   // |c| has a kink at ḣ = 0; at N = 0 (no source at all) take the approach side, the one on
   // which a squeeze film carries load (and that the load balance moves to).
   double sgn = cs > 0.0 ? 1.0 : -1.0;
-  double rest = a + std::abs(cs);  // a + |c| = (1 − G)·N, formed without cancellation
+  double rest = l.a + std::abs(cs);  // a + |c| = (1 − G)·N, formed without cancellation
   double n_src = rest + g;
   if (!(n_src > 0.0)) {
     cs = -0.0;
@@ -425,39 +450,52 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
     rest = 0.0;
     n_src = 0.0;
   }
-  const double dn = da + sgn * dcs;
+  l.n_src = n_src;
+  l.dn = l.da + sgn * dcs;
   const double dist = h_m / sigma - 1.0;
-  const double X = sigma > 0.0 ? std::log(dist) : face.film.nodes.back();
-  const double dX = sigma > 0.0 ? 1.0 / (h_m - sigma) : 0.0;
-  double G = 0.0, dG = 0.0, S = -1.0, dS = 0.0;
-  const double inv_n = n_src > 0.0 ? 1.0 / n_src : 0.0;
+  l.X = sigma > 0.0 ? std::log(dist) : face.film.nodes.back();
+  l.dX = sigma > 0.0 ? 1.0 / (h_m - sigma) : 0.0;
+  l.G = 0.0;
+  l.dG = 0.0;
+  l.S = -1.0;
+  l.dS = 0.0;
+  l.inv_n = n_src > 0.0 ? 1.0 / n_src : 0.0;
   if (n_src > 0.0) {
-    G = g * inv_n;
-    dG = -G * dn * inv_n;
+    const double inv_n = l.inv_n;
+    l.G = g * inv_n;
+    l.dG = -l.G * l.dn * inv_n;
     if (rest > 0.0) {
       const double inv_rest = 1.0 / rest;
-      S = cs * inv_rest;
-      dS = (dcs - S * (da + sgn * dcs)) * inv_rest;
+      l.S = cs * inv_rest;
+      l.dS = (dcs - l.S * (l.da + sgn * dcs)) * inv_rest;
     } else {
-      S = 0.0;
+      l.S = 0.0;
     }
   }
+}
+
+// Phase 2: the cells of (X, G, Ŝ) and the supply coordinate η (its cell too).
+[[gnu::always_inline]] inline void section_cells(const RingTablesView& t, const NodeConditions& c,
+                                                 Lane& l, ReducedSection& out) noexcept {
+  const FaceTableView& face = *l.face;
   // Supply coordinate ψ = U·h̄/q_fl with μq_fl = N·h·f_in and μU = a·α·h:
   // ψ = (a/N)·α·h̄/f_in. Flooded (ψ = 1) when the supply covers the flooded film's intake.
   // Then η = (ψ − ψ_det)/(1 − ψ_det); below ψ_det the film detaches.
-  double eta = 1.0, deta = 0.0;
+  l.eta = 1.0;
+  l.deta = 0.0;
   // The (X, G, Ŝ) cells are shared by the two columns and the face table.
-  const Cell cx = locate(face.film, X);
-  const Cell cg = locate(face.gas, G);
-  const Cell cs_cell = locate(face.squeeze, S);
-  const bool starving = !down && u > 0.0 && c.supplied_film_m > 0.0 &&
-                        std::isfinite(c.supplied_film_m) && n_src > 0.0;
+  l.cx = locate(face.film, l.X);
+  l.cg = locate(face.gas, l.G);
+  l.cs = locate(face.squeeze, l.S);
+  const bool starving = !l.down && l.u > 0.0 && c.supplied_film_m > 0.0 &&
+                        std::isfinite(c.supplied_film_m) && l.n_src > 0.0;
   if (starving) {
-    const ColumnSample in = column_at(face, face.flooded_inlet.data(), cx, cg, cs_cell);
-    const double share = a * inv_n;
-    const double dshare = (da - share * dn) * inv_n;
+    const double inv_n = l.inv_n;
+    const ColumnSample in = column_at(face, face.flooded_inlet.data(), l.cx, l.cg, l.cs);
+    const double share = l.a * inv_n;
+    const double dshare = (l.da - share * l.dn) * inv_n;
     const double k = t.curvature_per_m * c.supplied_film_m;
-    const double dfin = in.d_dX * dX + in.d_dG * dG + in.d_dS * dS;
+    const double dfin = in.d_dX * l.dX + in.d_dG * l.dG + in.d_dS * l.dS;
     const double sk = share * k;
     const double dsk = dshare * k;
     if (sk > 0.0) {  // w = 1/ψ = f_in/(share·k), smooth through f_in = 0
@@ -471,40 +509,48 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
       const double psi = sk * inv_in;
       if (psi < 1.0) {
         const double dpsi = (dsk - psi * dfin) * inv_in;
-        const ColumnSample det = column_at(face, face.detach_psi.data(), cx, cg, cs_cell);
+        const ColumnSample det = column_at(face, face.detach_psi.data(), l.cx, l.cg, l.cs);
         const double pd = std::clamp(det.value, 0.0, 1.0 - 1e-9);
-        const double dpd = pd == det.value ? det.d_dX * dX + det.d_dG * dG + det.d_dS * dS : 0.0;
+        const double dpd =
+            pd == det.value ? det.d_dX * l.dX + det.d_dG * l.dG + det.d_dS * l.dS : 0.0;
         out.detach_psi = pd;
         out.d_detach_psi_d_h = dpd;
         if (psi < pd) {  // no attached film carries the supply: asperities only
           out.detached = true;
           out.x1_over_b = 1.0;
-          return out;
+          l.done = true;
+          return;
         }
         const double inv_span = 1.0 / (1.0 - pd);
-        eta = (psi - pd) * inv_span;
-        deta = (dpsi - dpd + eta * dpd) * inv_span;
+        l.eta = (psi - pd) * inv_span;
+        l.deta = (dpsi - dpd + l.eta * dpd) * inv_span;
       }
     }
   }
-  const Cell cr = locate(face.supply, eta);
-  const FaceSample fs = face_at(face, cx, cr, cg, cs_cell);
-  out.out_of_range = !(X >= face.film.nodes.front() && X <= face.film.nodes.back());
+  l.cr = locate(face.supply, l.eta);
+}
+
+// Phase 3: the face tree and the outputs.
+[[gnu::always_inline]] inline void section_outputs(const Lane& l, ReducedSection& out) noexcept {
+  const FaceTableView& face = *l.face;
+  const FaceSample fs = face_at(face, l.cx, l.cr, l.cg, l.cs);
+  out.out_of_range = !(l.X >= face.film.nodes.front() && l.X <= face.film.nodes.back());
   // d q/dh of each face quantity along the coordinates' h-derivatives.
   double dq[kFaceQuantities];
   for (std::size_t k = 0; k < kFaceQuantities; ++k) {
-    dq[k] = fs.d_dX[k] * dX + fs.d_deta[k] * deta + fs.d_dG[k] * dG + fs.d_dS[k] * dS;
+    dq[k] = fs.d_dX[k] * l.dX + fs.d_deta[k] * l.deta + fs.d_dG[k] * l.dG + fs.d_dS[k] * l.dS;
   }
+  const double n_src = l.n_src, dn = l.dn, a = l.a, h_m = l.h;
   const double f = fs.q[kLoad];
   out.load_hydro_N_per_m = n_src * f;
   double d_hydro = 0.0;
   if (n_src > 0.0) {
     d_hydro = dn * f + n_src * dq[kLoad];
   } else {
-    d_hydro = -std::abs(dcs) * f;  // approach side of the kink, N = −c
+    d_hydro = -std::abs(l.dcs) * f;  // approach side of the kink, N = −c
   }
   out.d_load_d_h += d_hydro;
-  if (u > 0.0) {
+  if (l.u > 0.0) {
     out.friction_viscous_N_per_m = n_src * fs.q[kFriction];
     out.d_friction_d_h = n_src > 0.0 ? dn * fs.q[kFriction] + n_src * dq[kFriction] : 0.0;
   }
@@ -512,12 +558,46 @@ ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
   out.d_x1_d_h = fs.q[kAttach] > 0.0 && fs.q[kAttach] < 1.0 ? dq[kAttach] : 0.0;
   if (a > 0.0 && fs.q[kFilmLeft] > 0.0) {  // film_left = f_q·L, L = h·N/a
     const double inv_a = 1.0 / a;
-    const double l = h_m * n_src * inv_a;
-    const double dl = (n_src + h_m * dn) * inv_a - l * da * inv_a;
-    out.film_left_m = fs.q[kFilmLeft] * l;
-    out.d_film_left_d_h = dq[kFilmLeft] * l + fs.q[kFilmLeft] * dl;
+    const double l_m = h_m * n_src * inv_a;
+    const double dl = (n_src + h_m * dn) * inv_a - l_m * l.da * inv_a;
+    out.film_left_m = fs.q[kFilmLeft] * l_m;
+    out.d_film_left_d_h = dq[kFilmLeft] * l_m + fs.q[kFilmLeft] * dl;
   }
+}
+
+}  // namespace
+
+ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
+                               double h_m) noexcept {
+  ReducedSection out;
+  Lane l{};
+  section_scales(t, c, h_m, l, out);
+  if (!l.done) section_cells(t, c, l, out);
+  if (!l.done) section_outputs(l, out);
   return out;
+}
+
+void reduced_sections(const RingTablesView& t, std::span<const NodeConditions> c,
+                      std::span<const double> h_m, std::span<ReducedSection> out,
+                      std::span<const int> nodes) noexcept {
+  constexpr int kBatch = 32;
+  const int count = static_cast<int>(nodes.size());
+  Lane lanes[kBatch];
+  for (int j0 = 0; j0 < count; j0 += kBatch) {
+    const int m = std::min(kBatch, count - j0);
+    const int* idx = nodes.data() + j0;
+    for (int k = 0; k < m; ++k) {
+      const auto i = static_cast<std::size_t>(idx[k]);
+      section_scales(t, c[i], h_m[i], lanes[k], out[i]);
+    }
+    for (int k = 0; k < m; ++k) {
+      const auto i = static_cast<std::size_t>(idx[k]);
+      if (!lanes[k].done) section_cells(t, c[i], lanes[k], out[i]);
+    }
+    for (int k = 0; k < m; ++k) {
+      if (!lanes[k].done) section_outputs(lanes[k], out[static_cast<std::size_t>(idx[k])]);
+    }
+  }
 }
 
 }  // namespace ringguard::models

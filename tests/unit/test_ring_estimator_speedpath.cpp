@@ -3,14 +3,18 @@
 // differences; the supply-regime boundary functions the local solve steps onto
 // (w = 1/ψ and ψ_det) carry derivatives that agree with finite differences; a cycle needs few
 // section evaluations per node, on its starved upstrokes too; and the per-node viscosity
-// lookup follows a film temperature that changes between steps. Conditions as the
-// benchmark's (bench_ring_estimator.cpp).
+// lookup follows a film temperature that changes between steps; the batched evaluation gives
+// every node what a single one gives it. Conditions as the benchmark's
+// (bench_ring_estimator.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <initializer_list>
+#include <numeric>
+#include <random>
 #include <vector>
 
 #include "ring_test_config.hpp"
@@ -19,6 +23,7 @@
 #include "ringguard/models/ring_tables.hpp"
 #include "ringguard/offline/cycle.hpp"
 #include "ringguard/offline/ring_tables.hpp"
+#include "rng.hpp"
 
 namespace {
 
@@ -160,6 +165,116 @@ TEST(RingEstimatorSpeedPath, OutputDerivativesMatchFiniteDifferences) {
           << o.name << ": " << o.bad[k] << " of " << o.checked[k] << (k ? " starved" : " flooded");
     }
   }
+}
+
+// The estimator evaluates the nodes of a pass or a round together (reduced_sections: phase by
+// phase over batches, ring_tables.cpp). Every node must get exactly what reduced_section gives
+// it alone — bit for bit, every field — whatever the other nodes of its batch are, and nodes
+// not listed must be left alone. Checked on the sweep's conditions and films in a shuffled
+// order (batches mixing both strokes, flooded, starved and detached films, films at and below σ
+// and a node with no source at all: U = 0, no gas, no squeeze), every other node listed, over
+// batch boundaries.
+TEST(RingEstimatorSpeedPath, BatchedEvaluationsMatchSingleOnesBitForBit) {
+  const m::RingTablesView t = rig().tables.view();
+  std::vector<m::NodeConditions> c;
+  std::vector<double> h;
+  sweep({-6.0, -0.3, 0.0, 1.5}, {0.0, 0.05e-6, 1.0e-6},
+        [&](const m::NodeConditions& ci, double hi) {
+          c.push_back(ci);
+          h.push_back(hi);
+          if (c.size() % 50 == 0) {  // some films at and below σ too
+            c.push_back(ci);
+            h.push_back((c.size() % 100 == 0 ? 0.9 : 1.0) * t.sigma_m);
+          }
+        });
+  m::NodeConditions none;  // no source: U = 0, p = 0, ḣ = 0
+  none.ring_velocity_m_per_s = 0.0;
+  none.pressure_top_Pa = 0.0;
+  none.previous_h_min_m = 3.0 * t.sigma_m;
+  none.time_step_s = 1e-4;
+  c.push_back(none);
+  h.push_back(3.0 * t.sigma_m);
+  std::vector<std::size_t> order(c.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::mt19937_64 rng = ringguard::test::test_rng();
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<m::NodeConditions> cs;
+  std::vector<double> hs;
+  for (const std::size_t k : order) {
+    cs.push_back(c[k]);
+    hs.push_back(h[k]);
+  }
+  const std::size_t n = cs.size();
+  for (std::size_t i = 0; i < n; ++i) {  // the no-source node among the listed ones
+    if (order[i] == c.size() - 1) {
+      std::swap(cs[i], cs[0]);
+      std::swap(hs[i], hs[0]);
+    }
+  }
+  std::vector<int> listed;
+  for (std::size_t i = 0; i < n; i += 2) listed.push_back(static_cast<int>(i));
+  m::ReducedSection untouched;
+  untouched.load_hydro_N_per_m = -12345.0;
+  std::vector<m::ReducedSection> got(n, untouched);
+  m::reduced_sections(t, cs, hs, got, listed);
+  int kinds[6] = {};  // upstroke, downstroke, starved, detached, h ≤ σ, no source
+  for (std::size_t i = 0; i < n; ++i) {
+    const m::ReducedSection& g = got[i];
+    if (i % 2 == 1) {
+      ASSERT_EQ(g.load_hydro_N_per_m, -12345.0) << "node " << i << " was not listed";
+      continue;
+    }
+    const m::ReducedSection r = m::reduced_section(t, cs[i], hs[i]);
+    const double* dr[] = {&r.load_hydro_N_per_m,
+                          &r.load_asperity_N_per_m,
+                          &r.d_load_d_h,
+                          &r.d_asperity_d_h,
+                          &r.friction_viscous_N_per_m,
+                          &r.x1_over_b,
+                          &r.film_left_m,
+                          &r.d_friction_d_h,
+                          &r.d_x1_d_h,
+                          &r.d_film_left_d_h,
+                          &r.supply_w,
+                          &r.d_supply_w_d_h,
+                          &r.detach_psi,
+                          &r.d_detach_psi_d_h};
+    const double* dg[] = {&g.load_hydro_N_per_m,
+                          &g.load_asperity_N_per_m,
+                          &g.d_load_d_h,
+                          &g.d_asperity_d_h,
+                          &g.friction_viscous_N_per_m,
+                          &g.x1_over_b,
+                          &g.film_left_m,
+                          &g.d_friction_d_h,
+                          &g.d_x1_d_h,
+                          &g.d_film_left_d_h,
+                          &g.supply_w,
+                          &g.d_supply_w_d_h,
+                          &g.detach_psi,
+                          &g.d_detach_psi_d_h};
+    for (std::size_t f = 0; f < std::size(dr); ++f) {
+      // Bit for bit (NaN included): the same operations in the same order.
+      ASSERT_EQ(std::memcmp(dr[f], dg[f], sizeof(double)), 0)
+          << "node " << i << " field " << f << ": " << *dr[f] << " vs " << *dg[f];
+    }
+    ASSERT_EQ(r.out_of_range, g.out_of_range) << i;
+    ASSERT_EQ(r.detached, g.detached) << i;
+    ASSERT_EQ(r.supply_limited, g.supply_limited) << i;
+    kinds[cs[i].ring_velocity_m_per_s > 0.0 ? 1 : 0]++;
+    if (r.supply_limited && r.supply_w > 1.0) ++kinds[2];
+    if (r.detached) ++kinds[3];
+    if (hs[i] <= t.sigma_m) ++kinds[4];
+    if (cs[i].ring_velocity_m_per_s == 0.0 && cs[i].pressure_top_Pa == 0.0 &&
+        hs[i] == cs[i].previous_h_min_m) {
+      ++kinds[5];
+    }
+  }
+  std::printf(
+      "batched: %zu nodes listed of %zu (up %d, down %d, starved %d, detached %d, "
+      "h <= sigma %d, no source %d)\n",
+      listed.size(), n, kinds[0], kinds[1], kinds[2], kinds[3], kinds[4], kinds[5]);
+  for (const int k : kinds) EXPECT_GT(k, 0);  // every branch of the evaluation was in a batch
 }
 
 // The local solve steps onto the flooded→starved boundary w = 1 and the detachment boundary

@@ -23,7 +23,7 @@
 //     the local nonlinearity: squeeze, starvation, the σ branch, the detachment jump) with the
 //     ring's elastic reaction frozen at the load the node carried at the end of the last step,
 //     R = F_L(h_p) − F_R = S(h_p − d) + G(h_p) (a node held at a detachment limit: S(h_p − d));
-//     the nodes iterate in rounds, each round's evaluations back to back (independent nodes).
+//     the nodes iterate in rounds, each round's evaluations together (reduced_sections).
 //     |G| ≤ the coupling tolerance on every converged step, so R stays within it of
 //     S(h_p − d); a restoring coupled iteration is required (max_coupling_iterations ≥ 1);
 //     why not S(h_p − d) itself: ring_estimator.cpp, step (a). A Newton step that would cross a
@@ -252,11 +252,11 @@ class RingEstimator {
 
  private:
   // Step (a), the local solve of node i on target_[i] (ring_estimator.cpp): it starts from
-  // last_[i] at last_h_[i], which start_node() sets (the section at h_start, clamped to the
-  // film range); local_update() is one iteration on last_[i] (the film it leaves in h_[i]:
-  // the solution when done, else the next film to evaluate); solve_locals() runs every node's
-  // iterations in rounds; solve_asperity() is the full-boundary branch (h ≤ σ). The bools: the
-  // load balance met its tolerance.
+  // last_[i] at last_h_[i]: start_node() sets the film (h_start, clamped to the film range)
+  // and resets the bracket, the caller evaluates every node's at once; local_update() is one
+  // iteration on last_[i] (the film it leaves in h_[i]: the solution when done, else the next film
+  // to evaluate); solve_locals() runs every node's iterations in rounds; solve_asperity() is the
+  // full-boundary branch (h ≤ σ). The bools: the load balance met its tolerance.
   enum class LocalStep : std::uint8_t { kNext, kConverged, kStopped, kAsperity };
   void start_node(int i, double h_start) noexcept;
   LocalStep local_update(int i) noexcept;
@@ -285,7 +285,9 @@ class RingEstimator {
   std::vector<std::uint8_t> limit_;       // node at its detachment limit (local_update)
   std::vector<double> lo_, hi_;           // local solve: bracket (−1: no side yet) …
   std::vector<ReducedSection> lo_eval_;   // … the evaluation at lo_ …
-  std::vector<int> active_;               // … and the nodes still iterating (solve_locals)
+  std::vector<int> active_;               // … and the nodes still iterating (solve_locals;
+                                          // in the coupling: the nodes to evaluate)
+  std::vector<int> all_nodes_;            // 0 … N − 1 (every node's evaluation at once)
   std::vector<double> visc_T_, visc_mu_;  // viscosity lookup per node: temperature → μ …
   std::vector<std::uint8_t> visc_oor_;    // … and its out-of-range flag
   std::vector<double> deposit_;           // film to deposit at the next move (downstroke only)

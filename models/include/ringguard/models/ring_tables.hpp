@@ -267,4 +267,12 @@ struct ReducedSection {
 [[nodiscard]] ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
                                              double h_m) noexcept;
 
+/// The reduced section of several nodes: out[i] = reduced_section(t, c[i], h_m[i]) for every i
+/// in `nodes` (indices into c, h_m and out, each < their sizes), bit for bit. The evaluations
+/// run phase by phase over batches of nodes (ring_tables.cpp), which overlaps them in the
+/// pipeline where whole evaluations one after the other do not. No allocation.
+void reduced_sections(const RingTablesView& t, std::span<const NodeConditions> c,
+                      std::span<const double> h_m, std::span<ReducedSection> out,
+                      std::span<const int> nodes) noexcept;
+
 }  // namespace ringguard::models
