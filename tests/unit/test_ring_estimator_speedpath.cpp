@@ -3,7 +3,8 @@
 // differences; the supply-regime boundary functions the local solve steps onto
 // (w = 1/ψ and ψ_det) carry derivatives that agree with finite differences; a cycle needs few
 // section evaluations per node, on its starved upstrokes too; and the per-node viscosity
-// lookup follows a film temperature that changes between steps; the batched evaluation gives
+// lookup follows a film temperature that changes between steps; the local solve's starting
+// film is the quadratic through the last three; the batched evaluation gives
 // every node what a single one gives it. Conditions as the benchmark's
 // (bench_ring_estimator.cpp).
 #include <gtest/gtest.h>
@@ -313,6 +314,29 @@ TEST(RingEstimatorSpeedPath, SupplyBoundaryDerivativesMatchFiniteDifferences) {
   ASSERT_GT(checked_pd, 200);
   EXPECT_LE(bad_w, checked_w / 50) << bad_w << " of " << checked_w;
   EXPECT_LE(bad_pd, checked_pd / 50) << bad_pd << " of " << checked_pd;
+}
+
+// The local solve starts from the quadratic through the last three films: a film that moves as
+// a quadratic in time (constant steps) is predicted exactly, a line with two films of history,
+// the last film with one; the prediction stays within ×[1/2, 2] of the last film (a thinning
+// film's quadratic may pass through zero).
+TEST(RingEstimatorSpeedPath, StartingFilmIsTheQuadraticThroughTheLastThree) {
+  for (const double c2 : {0.0, 3e-3, -2e-3}) {
+    for (const double c1 : {0.0, 1e-2, -1.5e-2}) {
+      auto h = [&](double k) { return 2e-6 * (1.0 + c1 * k + c2 * k * k); };  // step k (m)
+      // Predicting step 3 from steps 2, 1, 0.
+      EXPECT_NEAR(m::predicted_film_m(h(2), h(1), h(0), 3), h(3), 1e-15 * h(3)) << c1 << c2;
+      EXPECT_NEAR(m::predicted_film_m(h(2), h(1), h(0), 2), 2.0 * h(2) - h(1), 1e-15 * h(3));
+      EXPECT_EQ(m::predicted_film_m(h(2), h(1), h(0), 1), h(2));
+      EXPECT_EQ(m::predicted_film_m(h(2), h(1), h(0), 0), h(2));
+      if (c2 == 0.0) {
+        EXPECT_NEAR(m::predicted_film_m(h(2), h(1), h(0), 2), h(3), 1e-15 * h(3));
+      }
+    }
+  }
+  // Clamped: a collapse (quadratic below zero) and a jump.
+  EXPECT_EQ(m::predicted_film_m(1e-6, 2e-6, 1e-6, 3), 0.5e-6);  // 3(1 − 2) + 1 = −2 µm
+  EXPECT_EQ(m::predicted_film_m(4e-6, 1e-6, 0.5e-6, 3), 8e-6);  // 3(4 − 1) + 0.5 = 9.5 µm
 }
 
 // Section evaluations per step over the benchmark's cycle (1500 rpm, 10 kHz, the bore-state

@@ -156,6 +156,13 @@ struct RingEstimatorInputs {
                                                ///< ≥ 0; +inf: flooded
 };
 
+/// The film a node's local solve starts from, given its last three films (m; 1, 2 and 3 steps
+/// ago) and how many of them are a history (steps since the start or set_film): with ≥ 3 the
+/// quadratic through them, 3(h₁ − h₂) + h₃, with 2 the line 2h₁ − h₂, else h₁; clamped to
+/// [h₁/2, 2h₁]. (Steps of equal length; a changed step only costs evaluations.)
+[[nodiscard]] double predicted_film_m(double h_prev_m, double h_older_m, double h_oldest_m,
+                                      int history) noexcept;
+
 class RingEstimatorModel {
  public:
   /// Validates shapes and ranges and factorises the ring stiffness. models/ throws nothing: a
@@ -273,7 +280,7 @@ class RingEstimator {
   int n_, m_cells_;
   double dz_, cell_area_;
   // Film state.
-  std::vector<double> h_, h_prev_, h_older_, h_pred_;
+  std::vector<double> h_, h_prev_, h_older_, h_oldest_, h_pred_;  // films: now, 1–3 steps ago
   std::vector<NodeConditions> cond_;
   std::vector<ReducedSection> last_;                     // last evaluation per node …
   std::vector<double> last_h_;                           // … and its film
