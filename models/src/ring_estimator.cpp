@@ -421,13 +421,18 @@ double RingEstimator::distortion(int i, double z) const noexcept {
   return row[k] + w * (row[k + 1] - row[k]);
 }
 
-// The local solve starts from the quadratic through the last three films (the line through the
-// last two on the second step; the last film on the first), within ×[1/2, 2] of the last. It
-// only chooses where the Newton starts: the balance it converges to is the same within its
-// tolerance. Over the benchmark's cycle (5 cycles, bench checksum tool) the quadratic took the
-// evaluations 532 077 → 517 244 and the coupled median step 11.9 → 11.1 µs against the line
-// (films within 1.5·10⁻⁴, cycle-mean friction power within 0.06 %); a cubic did worse (536 263
-// evaluations, p99 +7 %): its error constant grows and it amplifies the local solves' residuals.
+// The local solve starts from the quadratic through the last three films, within ×[1/2, 2] of
+// the last (after a start or reset_film: the last film on the second step — the first is the
+// uncoupled start —, the line on the third, the quadratic from the fourth; after set_film the
+// last film, then the line, then the quadratic). It only chooses where the Newton starts: the
+// balance it converges to is the same within its tolerance. Over the benchmark's cycle (5 cycles,
+// bench checksum tool) the quadratic took the evaluations 532 077 → 517 244 and the coupled median
+// step 11.9 → 11.1 µs against the line (films within 1.5·10⁻⁴, cycle-mean friction power within
+// 0.06 %); a cubic did worse (536 263 evaluations, p99 +7 %): its error constant grows and it
+// amplifies the local solves' residuals. From a cold start the quadratic costs more coupled
+// iterations over the first two cycles, while the bore film settles (151 and 207 per 800-step cycle
+// against 1 and 110), none in one step more than one; from the third cycle on 203–274 against
+// 263–281.
 double predicted_film_m(double h_prev_m, double h_older_m, double h_oldest_m,
                         int history) noexcept {
   double pred = h_prev_m;

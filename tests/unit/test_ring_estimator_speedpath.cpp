@@ -172,9 +172,9 @@ TEST(RingEstimatorSpeedPath, OutputDerivativesMatchFiniteDifferences) {
 // phase over batches, ring_tables.cpp). Every node must get exactly what reduced_section gives
 // it alone — bit for bit, every field — whatever the other nodes of its batch are, and nodes
 // not listed must be left alone. Checked on the sweep's conditions and films in a shuffled
-// order (batches mixing both strokes, flooded, starved and detached films, films at and below σ
-// and a node with no source at all: U = 0, no gas, no squeeze), every other node listed, over
-// batch boundaries.
+// order (batches mixing both strokes, flooded, starved and detached films, films at and below σ)
+// with hand-made nodes among them — explicit squeeze, the gas alone (U = 0, ḣ = 0), an infinite
+// supply, no source at all —, every other node listed, over batch boundaries.
 TEST(RingEstimatorSpeedPath, BatchedEvaluationsMatchSingleOnesBitForBit) {
   const m::RingTablesView t = rig().tables.view();
   std::vector<m::NodeConditions> c;
@@ -188,37 +188,66 @@ TEST(RingEstimatorSpeedPath, BatchedEvaluationsMatchSingleOnesBitForBit) {
             h.push_back((c.size() % 100 == 0 ? 0.9 : 1.0) * t.sigma_m);
           }
         });
-  m::NodeConditions none;  // no source: U = 0, p = 0, ḣ = 0
-  none.ring_velocity_m_per_s = 0.0;
+  // Hand-made nodes for the branches the sweep lacks, placed where they are listed.
+  std::vector<m::NodeConditions> special_c;
+  std::vector<double> special_h;
+  for (const double rate : {-1e-3, 0.0, 2e-4}) {  // explicit squeeze (the first step's)
+    for (const double v : {-2.0, 0.0, 2.0}) {
+      m::NodeConditions e;
+      e.ring_velocity_m_per_s = v;
+      e.pressure_top_Pa = 2e4;
+      e.supplied_film_m = v < 0.0 ? 0.3e-6 : 0.0;
+      e.squeeze_rate_m_per_s = rate;
+      for (const double x : {1.2, 2.0, 5.0}) {
+        special_c.push_back(e);
+        special_h.push_back(x * t.sigma_m);
+      }
+    }
+  }
+  m::NodeConditions gas_only;  // U = 0, ḣ = 0: the gas alone (a + |c| = 0, N > 0)
+  gas_only.ring_velocity_m_per_s = 0.0;
+  gas_only.pressure_top_Pa = 3e5;
+  gas_only.previous_h_min_m = 2.0 * t.sigma_m;
+  gas_only.time_step_s = 1e-4;
+  special_c.push_back(gas_only);
+  special_h.push_back(2.0 * t.sigma_m);
+  m::NodeConditions unlimited = gas_only;  // an infinite supply: flooded
+  unlimited.ring_velocity_m_per_s = -3.0;
+  unlimited.supplied_film_m = INFINITY;
+  special_c.push_back(unlimited);
+  special_h.push_back(2.1 * t.sigma_m);
+  m::NodeConditions none = gas_only;  // no source: U = 0, p = 0, ḣ = 0
   none.pressure_top_Pa = 0.0;
-  none.previous_h_min_m = 3.0 * t.sigma_m;
-  none.time_step_s = 1e-4;
-  c.push_back(none);
-  h.push_back(3.0 * t.sigma_m);
+  special_c.push_back(none);
+  special_h.push_back(2.0 * t.sigma_m);
   std::vector<std::size_t> order(c.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::mt19937_64 rng = ringguard::test::test_rng();
   std::shuffle(order.begin(), order.end(), rng);
   std::vector<m::NodeConditions> cs;
   std::vector<double> hs;
-  for (const std::size_t k : order) {
-    cs.push_back(c[k]);
-    hs.push_back(h[k]);
+  std::size_t next = 0;
+  for (std::size_t j = 0; j < special_c.size(); ++j) {  // even places: listed
+    cs.push_back(special_c[j]);
+    hs.push_back(special_h[j]);
+    cs.push_back(c[order[next]]);
+    hs.push_back(h[order[next]]);
+    ++next;
+  }
+  for (; next < order.size(); ++next) {
+    cs.push_back(c[order[next]]);
+    hs.push_back(h[order[next]]);
   }
   const std::size_t n = cs.size();
-  for (std::size_t i = 0; i < n; ++i) {  // the no-source node among the listed ones
-    if (order[i] == c.size() - 1) {
-      std::swap(cs[i], cs[0]);
-      std::swap(hs[i], hs[0]);
-    }
-  }
   std::vector<int> listed;
   for (std::size_t i = 0; i < n; i += 2) listed.push_back(static_cast<int>(i));
   m::ReducedSection untouched;
   untouched.load_hydro_N_per_m = -12345.0;
   std::vector<m::ReducedSection> got(n, untouched);
   m::reduced_sections(t, cs, hs, got, listed);
-  int kinds[6] = {};  // upstroke, downstroke, starved, detached, h ≤ σ, no source
+  // upstroke, downstroke, starved, detached, h ≤ σ, no source, explicit squeeze, gas alone,
+  // infinite supply
+  int kinds[9] = {};
   for (std::size_t i = 0; i < n; ++i) {
     const m::ReducedSection& g = got[i];
     if (i % 2 == 1) {
@@ -270,11 +299,18 @@ TEST(RingEstimatorSpeedPath, BatchedEvaluationsMatchSingleOnesBitForBit) {
         hs[i] == cs[i].previous_h_min_m) {
       ++kinds[5];
     }
+    if (cs[i].time_step_s == 0.0) ++kinds[6];
+    if (cs[i].ring_velocity_m_per_s == 0.0 && cs[i].pressure_top_Pa > 0.0 &&
+        hs[i] == cs[i].previous_h_min_m && cs[i].time_step_s > 0.0) {
+      ++kinds[7];
+    }
+    if (std::isinf(cs[i].supplied_film_m)) ++kinds[8];
   }
   std::printf(
       "batched: %zu nodes listed of %zu (up %d, down %d, starved %d, detached %d, "
-      "h <= sigma %d, no source %d)\n",
-      listed.size(), n, kinds[0], kinds[1], kinds[2], kinds[3], kinds[4], kinds[5]);
+      "h <= sigma %d, no source %d, explicit squeeze %d, gas alone %d, infinite supply %d)\n",
+      listed.size(), n, kinds[0], kinds[1], kinds[2], kinds[3], kinds[4], kinds[5], kinds[6],
+      kinds[7], kinds[8]);
   for (const int k : kinds) EXPECT_GT(k, 0);  // every branch of the evaluation was in a batch
 }
 
@@ -339,6 +375,56 @@ TEST(RingEstimatorSpeedPath, StartingFilmIsTheQuadraticThroughTheLastThree) {
   EXPECT_EQ(m::predicted_film_m(4e-6, 1e-6, 0.5e-6, 3), 8e-6);  // 3(4 − 1) + 0.5 = 9.5 µm
 }
 
+// … and the estimator starts every node's local solve there: from its own last three films, with
+// the history counted from the start, from reset_film() and from set_film() (which counts as
+// one film). Over a cycle's first 400 steps, set_film at step 150 and reset_film at step 300.
+TEST(RingEstimatorSpeedPath, EstimatorStartsFromThePredictedFilm) {
+  const Rig& r = rig();
+  const m::RingEstimatorModel model(r.tables.view(), r.data.view());
+  ASSERT_TRUE(model.ok()) << model.error();
+  m::RingEstimator est(model);
+  const int n = model.nodes();
+  const std::vector<double> film_t(static_cast<std::size_t>(n), 343.15);
+  m::RingEstimatorInputs in;
+  in.time_step_s = 1e-4;
+  in.speed_rpm = 1500.0;
+  in.film_temperature_K = film_t;
+  std::vector<std::vector<double>> h;  // the films of the current history, oldest first
+  int history = 0, checked = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k == 150) {
+      std::vector<double> f(est.h_min_m().begin(), est.h_min_m().end());
+      for (double& x : f) x *= 1.01;
+      ASSERT_TRUE(est.set_film(f));
+      h = {f};
+      history = 1;
+    }
+    if (k == 300) {
+      est.reset_film();
+      h.clear();
+      history = 0;
+    }
+    in.crank_deg = k * 6.0 * in.speed_rpm * in.time_step_s;
+    in.cylinder_pressure_Pa = in.back_pressure_Pa =
+        m::modelled_cylinder_pressure_Pa(r.cfg, in.crank_deg);
+    ASSERT_NE(est.step(in), m::EstimatorStatus::kInvalidInput);
+    if (history > 0) {  // the first step after a start starts uncoupled from its own solve
+      const std::size_t j = h.size();
+      for (int i = 0; i < n; ++i) {
+        const double h1 = h[j - 1][i];
+        const double h2 = j >= 2 ? h[j - 2][i] : h1;
+        const double h3 = j >= 3 ? h[j - 3][i] : h1;
+        ASSERT_EQ(est.start_film_m()[i], m::predicted_film_m(h1, h2, h3, history))
+            << "step " << k << " node " << i << " history " << history;
+        ++checked;
+      }
+    }
+    h.emplace_back(est.h_min_m().begin(), est.h_min_m().end());
+    ++history;
+  }
+  EXPECT_EQ(checked, (400 - 2) * n);  // every step but the first and the one after reset_film
+}
+
 // Section evaluations per step over the benchmark's cycle (1500 rpm, 10 kHz, the bore-state
 // supply: starved upstrokes with the flooded→starved band and the detachment limit). The
 // local solve locates those regime boundaries on their own smooth functions, so even the
@@ -365,7 +451,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   int starved_steps = 0;
   long coupled_iterations = 0;
   // Seven cycles: two to reach the periodic bore film, one more for the carried reaction's
-  // residual to settle (its coupled iterations per cycle go 0.00, 0.18, then 0.35–0.38), then
+  // residual to settle (its coupled iterations per step go 0.19, 0.26, then 0.25–0.33), then
   // the evaluations over the third cycle and the coupled iterations over the last four.
   for (int k = 0; k < 7 * steps; ++k) {
     in.crank_deg = (k % steps) * dtheta;
@@ -388,7 +474,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   EXPECT_LE(per_node.back(), 12.0);
   // The local balances carry the load each node carried at the end of the last step; the ring's
   // stiff bending modes then leave a coupled residual that grows only with the films' drift and
-  // the local residuals: 0.34 coupled iterations per step (cycles 4–7). With S(h − d) of the
+  // the local residuals: 0.30 coupled iterations per step (cycles 4–7). With S(h − d) of the
   // local films instead (their stiff-mode error fed back, ×~250 a step) every other step
   // needed one: 0.47.
   const double its = static_cast<double>(coupled_iterations) / (4.0 * steps);

@@ -157,7 +157,7 @@ struct RingEstimatorInputs {
 };
 
 /// The film a node's local solve starts from, given its last three films (m; 1, 2 and 3 steps
-/// ago) and how many of them are a history (steps since the start or set_film): with ≥ 3 the
+/// ago) and `history`, the estimator's steps done (set_film counts as one): with ≥ 3 the
 /// quadratic through them, 3(h₁ − h₂) + h₃, with 2 the line 2h₁ − h₂, else h₁; clamped to
 /// [h₁/2, 2h₁]. (Steps of equal length; a changed step only costs evaluations.)
 [[nodiscard]] double predicted_film_m(double h_prev_m, double h_older_m, double h_oldest_m,
@@ -249,6 +249,9 @@ class RingEstimator {
   [[nodiscard]] double applied_load_N_per_m() const noexcept { return f_r_; }
   [[nodiscard]] double residual_rel() const noexcept { return residual_; }
   [[nodiscard]] int local_evaluations() const noexcept { return evaluations_; }
+  /// The films the last step's local solves started from (predicted_film_m of the last films;
+  /// the first step's uncoupled start excepted).
+  [[nodiscard]] std::span<const double> start_film_m() const noexcept { return h_pred_; }
   [[nodiscard]] int coupling_iterations() const noexcept { return coupling_its_; }
   [[nodiscard]] double total_friction_power_W() const noexcept { return total_power_; }
   /// The first bore row (k) the next step refreshes from bore_temperature_K; it refreshes

@@ -268,7 +268,8 @@ struct ReducedSection {
                                              double h_m) noexcept;
 
 /// The reduced section of several nodes: out[i] = reduced_section(t, c[i], h_m[i]) for every i
-/// in `nodes` (indices into c, h_m and out, each < their sizes), bit for bit. The evaluations
+/// in `nodes` (indices into c, h_m and out, each < their sizes), bit for bit (a NaN's sign
+/// aside: h = 0 on smooth tables, σ = 0, outside the estimator's range). The evaluations
 /// run phase by phase over batches of nodes (ring_tables.cpp), which overlaps them in the
 /// pipeline where whole evaluations one after the other do not. No allocation.
 void reduced_sections(const RingTablesView& t, std::span<const NodeConditions> c,
