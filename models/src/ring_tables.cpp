@@ -567,16 +567,6 @@ struct Lane {
 
 }  // namespace
 
-ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
-                               double h_m) noexcept {
-  ReducedSection out;
-  Lane l{};
-  section_scales(t, c, h_m, l, out);
-  if (!l.done) section_cells(t, c, l, out);
-  if (!l.done) section_outputs(l, out);
-  return out;
-}
-
 void reduced_sections(const RingTablesView& t, std::span<const NodeConditions> c,
                       std::span<const double> h_m, std::span<ReducedSection> out,
                       std::span<const int> nodes) noexcept {
@@ -598,6 +588,14 @@ void reduced_sections(const RingTablesView& t, std::span<const NodeConditions> c
       if (!lanes[k].done) section_outputs(lanes[k], out[static_cast<std::size_t>(idx[k])]);
     }
   }
+}
+
+ReducedSection reduced_section(const RingTablesView& t, const NodeConditions& c,
+                               double h_m) noexcept {  // a batch of one
+  ReducedSection out;
+  const int node = 0;
+  reduced_sections(t, {&c, 1}, {&h_m, 1}, {&out, 1}, {&node, 1});
+  return out;
 }
 
 }  // namespace ringguard::models
