@@ -46,6 +46,21 @@ const Rig& rig() {
   return r;
 }
 
+// The benchmark's steps: 10 kHz at 1500 rpm (at_crank() sets the angle and its pressures).
+m::RingEstimatorInputs bench_inputs() {
+  m::RingEstimatorInputs in;
+  in.time_step_s = 1e-4;
+  in.speed_rpm = 1500.0;
+  return in;
+}
+
+// The crank angle and the modelled cylinder pressure there, on the ring's back too.
+void at_crank(m::RingEstimatorInputs& in, double crank_deg) {
+  in.crank_deg = crank_deg;
+  in.cylinder_pressure_Pa = in.back_pressure_Pa =
+      m::modelled_cylinder_pressure_Pa(rig().cfg, crank_deg);
+}
+
 // Every node condition of the sweeps (velocity × cylinder gauge × supply × previous film, the
 // implicit squeeze at 10 kHz) and 201 films from just above σ to 41σ: fn(c, h); stops at the
 // first fatal failure.
@@ -385,9 +400,7 @@ TEST(RingEstimatorSpeedPath, EstimatorStartsFromThePredictedFilm) {
   m::RingEstimator est(model);
   const int n = model.nodes();
   const std::vector<double> film_t(static_cast<std::size_t>(n), 343.15);
-  m::RingEstimatorInputs in;
-  in.time_step_s = 1e-4;
-  in.speed_rpm = 1500.0;
+  m::RingEstimatorInputs in = bench_inputs();
   in.film_temperature_K = film_t;
   std::vector<std::vector<double>> h;  // the films of the current history, oldest first
   int history = 0, checked = 0;
@@ -404,9 +417,7 @@ TEST(RingEstimatorSpeedPath, EstimatorStartsFromThePredictedFilm) {
       h.clear();
       history = 0;
     }
-    in.crank_deg = k * 6.0 * in.speed_rpm * in.time_step_s;
-    in.cylinder_pressure_Pa = in.back_pressure_Pa =
-        m::modelled_cylinder_pressure_Pa(r.cfg, in.crank_deg);
+    at_crank(in, k * 6.0 * in.speed_rpm * in.time_step_s);
     ASSERT_NE(est.step(in), m::EstimatorStatus::kInvalidInput);
     if (history > 0) {  // the first step after a start starts uncoupled from its own solve
       const std::size_t j = h.size();
@@ -440,9 +451,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   const std::vector<double> bore_t(
       static_cast<std::size_t>(n) * static_cast<std::size_t>(r.data.geometry.bore_axial_nodes),
       340.0);
-  m::RingEstimatorInputs in;
-  in.time_step_s = 1e-4;
-  in.speed_rpm = 1500.0;
+  m::RingEstimatorInputs in = bench_inputs();
   in.film_temperature_K = film_t;
   in.bore_temperature_K = bore_t;
   const double dtheta = 6.0 * in.speed_rpm * in.time_step_s;
@@ -454,9 +463,7 @@ TEST(RingEstimatorSpeedPath, ACycleNeedsFewSectionEvaluationsAndCoupledIteration
   // residual to settle (its coupled iterations per step go 0.19, 0.26, then 0.25–0.33), then
   // the evaluations over the third cycle and the coupled iterations over the last four.
   for (int k = 0; k < 7 * steps; ++k) {
-    in.crank_deg = (k % steps) * dtheta;
-    in.cylinder_pressure_Pa = in.back_pressure_Pa =
-        m::modelled_cylinder_pressure_Pa(r.cfg, in.crank_deg);
+    at_crank(in, (k % steps) * dtheta);
     ASSERT_NE(est.step(in), m::EstimatorStatus::kInvalidInput);
     if (k >= 3 * steps) coupled_iterations += est.coupling_iterations();
     if (k < 2 * steps || k >= 3 * steps) continue;
@@ -491,14 +498,10 @@ TEST(RingEstimatorSpeedPath, ViscosityFollowsAChangedFilmTemperature) {
   std::vector<double> warm = cold;
   warm[7] = 363.15;
   m::RingEstimator a(model), b(model);
-  m::RingEstimatorInputs in;
-  in.time_step_s = 1e-4;
-  in.speed_rpm = 1500.0;
+  m::RingEstimatorInputs in = bench_inputs();
   const double dtheta = 6.0 * in.speed_rpm * in.time_step_s;
   auto step = [&](m::RingEstimator& e, const std::vector<double>& temp, int j) {
-    in.crank_deg = 90.0 + j * dtheta;  // mid-stroke: a film well above σ
-    in.cylinder_pressure_Pa = in.back_pressure_Pa =
-        m::modelled_cylinder_pressure_Pa(r.cfg, in.crank_deg);
+    at_crank(in, 90.0 + j * dtheta);  // mid-stroke: a film well above σ
     in.film_temperature_K = temp;
     return e.step(in);
   };
